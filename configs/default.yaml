@@ -1,0 +1,55 @@
+# sparkd default configuration. It mirrors the defaults of the models in sparkd/config.py
+# (tests/test_config.py checks they agree). Override with --config FILE, CLI flags, then
+# SPARKD_* environment variables (SPARKD_API__PORT=8601; SPARKD_TOKEN sets api.token).
+robot:
+  id: robot0            # zenoh key chunk: [A-Za-z0-9_.-]{1,64}
+  key_prefix: sparkd    # keys are {key_prefix}/{id}/obs, ..., {key_prefix}/clock
+zenoh:
+  mode: peer            # peer | client | router
+  listen:
+  - tcp/127.0.0.1:7447
+  connect: []
+  multicast_scouting: false   # on a robot network this is the switch
+api:
+  host: 127.0.0.1       # any non-loopback host requires SPARKD_TOKEN
+  port: 8600
+  token: null           # set through SPARKD_TOKEN, not in a file
+  max_body_bytes: 1048576
+clock:
+  mode: wall            # wall | sim
+  dt: 0.05              # sim tick, s
+planner:
+  period_s: 0.1         # plan every 0.1 s of clock time
+  n_candidates: 16      # N_c
+  euler_steps: 5        # J
+  horizon: 12           # H waypoints
+  waypoint_dt: 0.25     # s between waypoints
+  traj_ttl_s: 0.5       # a trajectory older than this is not followed
+  max_slot_age_s: 2.0   # older slots count as no guidance
+reasoner:
+  min_cycle_s: 0.5      # a cycle starts at most every 0.5 s (2 Hz under `zero`)
+  max_tokens: 24
+  frames: 8
+  stream_layers: null   # decoder layers streamed; null = the model's default
+latency:
+  model: zero           # zero | measured | profile:NAME (configs/latency/NAME.yaml)
+  scale: 1.0            # multiplies measured costs
+sim:
+  camera_width: 128
+  camera_height: 96
+  fov_deg: 90.0
+splits:                 # episode seeds, start <= seed < stop
+  train:
+    start: 0
+    stop: 100000
+  val:
+    start: 100000
+    stop: 110000
+  test:
+    start: 200000
+    stop: 210000
+bench:
+  out: runs/bench
+  workers: 1
+models:
+  asset_dir: null       # null = the checkpoints shipped in sparkd/assets

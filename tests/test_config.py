@@ -1,0 +1,142 @@
+"""Config resolution: shipped defaults, file < overrides < environment, and clear errors."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import yaml
+
+from sparkd.config import (
+    DEFAULT_CONFIG_PATH,
+    ConfigError,
+    SparkdConfig,
+    parse_overrides,
+    resolve_config,
+)
+
+
+def test_shipped_yaml_mirrors_model_defaults() -> None:
+    shipped = yaml.safe_load(DEFAULT_CONFIG_PATH.read_text())
+    assert shipped == SparkdConfig().model_dump(mode="json")
+
+
+def test_defaults() -> None:
+    cfg = resolve_config(env={})
+    assert cfg == SparkdConfig()
+    assert cfg.zenoh.listen == ["tcp/127.0.0.1:7447"] and cfg.zenoh.connect == []
+    assert not cfg.zenoh.multicast_scouting
+    assert (cfg.api.host, cfg.api.port, cfg.api.token) == ("127.0.0.1", 8600, None)
+    assert cfg.planner.period_s == 0.1 and cfg.planner.n_candidates == 16
+    assert cfg.splits.test.start == 200_000 and cfg.splits.test.stop == 210_000
+    assert cfg.keys.plan_traj == "sparkd/robot0/plan/traj"
+
+
+def _write(tmp_path: Path, text: str) -> Path:
+    path = tmp_path / "c.yaml"
+    path.write_text(text)
+    return path
+
+
+def test_precedence_file_then_overrides_then_env(tmp_path: Path) -> None:
+    path = _write(tmp_path, "planner: {period_s: 0.2, horizon: 8}\napi: {port: 9000}\n")
+    cfg = resolve_config(path, env={})
+    assert (cfg.planner.period_s, cfg.planner.horizon, cfg.api.port) == (0.2, 8, 9000)
+    assert cfg.planner.n_candidates == 16  # untouched keys keep their defaults
+
+    cfg = resolve_config(path, {"planner.period_s": "0.3", "api.port": 9001}, env={})
+    assert (cfg.planner.period_s, cfg.planner.horizon, cfg.api.port) == (0.3, 8, 9001)
+
+    env = {"SPARKD_API__PORT": "9002", "SPARKD_PLANNER__HORIZON": "6", "SPARKD_TOKEN": "s3"}
+    cfg = resolve_config(path, {"planner.period_s": "0.3", "api.port": 9001}, env=env)
+    assert (cfg.planner.period_s, cfg.planner.horizon, cfg.api.port) == (0.3, 6, 9002)
+    assert cfg.api.token == "s3"
+
+
+def test_env_lists_booleans_and_unrelated_variables() -> None:
+    env = {
+        "SPARKD_ZENOH__CONNECT": '["tcp/10.0.0.2:7447"]',
+        "SPARKD_ZENOH__MULTICAST_SCOUTING": "true",
+        "SPARKD_ROBOT__ID": "go2-01",
+        "SPARKD_LOGLEVEL": "debug",  # no double underscore: not configuration
+    }
+    cfg = resolve_config(env=env)
+    assert cfg.zenoh.connect == ["tcp/10.0.0.2:7447"]
+    assert cfg.zenoh.multicast_scouting is True
+    assert cfg.keys.obs == "sparkd/go2-01/obs"
+
+
+def test_token_is_not_in_repr() -> None:
+    cfg = resolve_config(env={"SPARKD_TOKEN": "hunter2"})
+    assert "hunter2" not in repr(cfg)
+
+
+@pytest.mark.parametrize(
+    ("overrides", "env", "key", "fragment"),
+    [
+        ({"planner.period_s": "-1"}, {}, "planner.period_s", "(from override)"),
+        ({}, {"SPARKD_API__PORT": "70000"}, "api.port", "(from env SPARKD_API__PORT)"),
+        ({"planner.nope": 1}, {}, "planner.nope", "Extra inputs"),
+        ({"zenoh.mode": "mesh"}, {}, "zenoh.mode", "'mesh'"),
+        ({"zenoh.listen": '["127.0.0.1:7447"]'}, {}, "zenoh.listen", "not a zenoh endpoint"),
+        ({"robot.id": "a/b"}, {}, "robot.id", "not a key chunk"),
+        ({}, {"SPARKD_ROBOT__KEY_PREFIX": "a/*"}, "robot.key_prefix", "not a key chunk"),
+        ({"latency.model": "fast"}, {}, "latency.model", "profile:NAME"),
+        ({"api.host": "0.0.0.0"}, {}, "api", "requires SPARKD_TOKEN"),
+        ({"splits.val.start": 50_000}, {}, "splits", "overlap"),
+        ({"clock.dt": "0"}, {}, "clock.dt", "greater than 0"),
+    ],
+)
+def test_errors_name_key_value_and_source(
+    overrides: dict[str, object], env: dict[str, str], key: str, fragment: str
+) -> None:
+    with pytest.raises(ConfigError) as info:
+        resolve_config(overrides=overrides, env=env)
+    assert info.value.key == key
+    assert key in str(info.value) and fragment in str(info.value)
+
+
+def test_non_loopback_host_with_token_is_accepted() -> None:
+    cfg = resolve_config(overrides={"api.host": "0.0.0.0"}, env={"SPARKD_TOKEN": "t"})
+    assert cfg.api.host == "0.0.0.0" and not cfg.api.is_loopback
+
+
+def test_file_errors(tmp_path: Path) -> None:
+    with pytest.raises(ConfigError, match="does not exist"):
+        resolve_config(tmp_path / "missing.yaml", env={})
+    with pytest.raises(ConfigError, match="not valid YAML"):
+        resolve_config(_write(tmp_path, "planner: [unclosed\n"), env={})
+    with pytest.raises(ConfigError, match="must be a mapping"):
+        resolve_config(_write(tmp_path, "- 1\n"), env={})
+    with pytest.raises(ConfigError, match=r"bench\.workers.*c\.yaml"):
+        resolve_config(_write(tmp_path, "bench: {workers: 0}\n"), env={})
+    with pytest.raises(ConfigError, match=r"planer.*Extra inputs"):
+        resolve_config(_write(tmp_path, "planer: {period_s: 1}\n"), env={})
+
+
+def test_override_syntax_errors() -> None:
+    with pytest.raises(ConfigError, match="not a section"):
+        resolve_config(overrides={"planner.period_s.x": 1}, env={})
+    with pytest.raises(ConfigError, match="bad config key"):
+        resolve_config(overrides={"planner..x": 1}, env={})
+    with pytest.raises(ConfigError, match="not valid JSON"):
+        resolve_config(overrides={"zenoh.connect": "[tcp"}, env={})
+    assert parse_overrides(["a.b=1", "c.d=x=y"]) == {"a.b": "1", "c.d": "x=y"}
+    with pytest.raises(ConfigError, match="KEY=VALUE"):
+        parse_overrides(["novalue"])
+
+
+def test_config_is_frozen() -> None:
+    cfg = resolve_config(env={})
+    with pytest.raises(ValueError, match="frozen"):
+        cfg.planner.period_s = 1.0
+
+
+def test_zenoh_json5_entries() -> None:
+    cfg = resolve_config(overrides={"zenoh.connect": ["tcp/h:1"]}, env={})
+    assert dict(cfg.zenoh.json5_entries()) == {
+        "mode": '"peer"',
+        "listen/endpoints": '["tcp/127.0.0.1:7447"]',
+        "connect/endpoints": '["tcp/h:1"]',
+        "scouting/multicast/enabled": "false",
+    }
