@@ -1,0 +1,101 @@
+"""Cross-process pub/sub on loopback: the parent listens on a free port, a spawned child connects."""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import os
+import sys
+import time
+
+import numpy as np
+import pytest
+import zenoh
+
+from sparkd.bus import (
+    BusConfigError,
+    BusCounters,
+    BusSettings,
+    Subscriber,
+    make_config,
+    open_session,
+)
+from sparkd.wire import BridgeSlots, KeySpace
+
+sys.path.insert(0, os.path.dirname(__file__))
+import bus_procs
+
+
+def test_messages_cross_processes_in_order_and_decoded(
+    listener: zenoh.Session, endpoint: str
+) -> None:
+    n = 200
+    key = KeySpace().bridge_slots
+    counters = BusCounters()
+    got: list[BridgeSlots] = []
+    sub = Subscriber(listener, key, callback=got.append, counters=counters, msg_type=BridgeSlots)
+    ctx = mp.get_context("spawn")
+    ready, go = ctx.Event(), ctx.Event()
+    child = ctx.Process(target=bus_procs.zenoh_publisher, args=(endpoint, n, ready, go))
+    child.start()
+    try:
+        assert ready.wait(30)
+        time.sleep(0.5)  # our subscription reaches the child's session
+        go.set()
+        deadline = time.monotonic() + 15
+        while len(got) < n and time.monotonic() < deadline:
+            time.sleep(0.02)
+        child.join(15)
+        assert child.exitcode == 0
+    finally:
+        if child.is_alive():
+            child.kill()
+        sub.close()
+    assert [m.seq for m in got] == list(range(1, n + 1))
+    assert [m.k for m in got] == list(range(n)) and got[-1].final
+    assert got[57].slots.dtype == np.float32 and np.all(got[57].slots == 57.0)
+    assert counters.get(key).missed == 0 and counters.get(key).bad == 0
+
+
+def test_settings_are_validated_before_zenoh() -> None:
+    with pytest.raises(BusConfigError, match="'robot'"):
+        make_config(BusSettings(mode="robot"))
+    with pytest.raises(BusConfigError, match=r"127\.0\.0\.1:7447"):
+        make_config(BusSettings(connect=["127.0.0.1:7447"]))
+    cfg = make_config(BusSettings(listen=["tcp/127.0.0.1:1"], multicast_scouting=False))
+    assert "tcp/127.0.0.1:1" in cfg.get_json("listen/endpoints")
+    assert cfg.get_json("scouting/multicast/enabled") == "false"
+
+
+def test_busy_port_is_a_clear_error(listener: zenoh.Session, endpoint: str) -> None:
+    with pytest.raises(BusConfigError, match="cannot open zenoh session"):
+        open_session(BusSettings(listen=[endpoint]))
+
+
+def test_slot_feeder_writes_zenoh_slots_into_a_local_buffer(
+    listener: zenoh.Session, endpoint: str
+) -> None:
+    import uuid
+
+    from sparkd.bus import Publisher, SlotBuffer, ZenohSlotFeeder
+
+    key = KeySpace().bridge_slots
+    remote = open_session(BusSettings(connect=[endpoint]))
+    feeder = ZenohSlotFeeder(remote, key, f"sparkd-test-{uuid.uuid4().hex[:8]}", (4, 8))
+    reader = SlotBuffer.attach(feeder.buffer.name)
+    pub = Publisher(listener, key)
+    time.sleep(0.3)
+    for k in range(1, 4):
+        slots = np.full((4, 8), float(k), np.float32)
+        pub.put(BridgeSlots(stamp=1.0 * k, available=1.5 * k, cycle=3, k=k, slots=slots, obs_stamp=0.5, final=False))  # fmt: skip
+    pub.put(BridgeSlots(stamp=9.0, available=9.0, cycle=3, k=9, slots=np.zeros((2, 8), np.float32), obs_stamp=0.5, final=True))  # fmt: skip
+    deadline = time.monotonic() + 5
+    while feeder.counters.get(key).bad == 0 and time.monotonic() < deadline:
+        time.sleep(0.02)
+    got = reader.read(4.0)
+    assert got is not None and (got.cycle, got.k, got.stamp, got.available) == (3, 3, 3.0, 4.5)
+    assert np.all(got.value == 3.0) and got.age == pytest.approx(1.0)
+    assert feeder.counters.get(key).bad == 1  # the (2, 8) message did not fit and was counted
+    reader.close()
+    feeder.close()
+    pub.close()
+    remote.close()
