@@ -1,0 +1,120 @@
+"""Executors for benchmark jobs: map a picklable function over jobs on local processes or on ray.
+
+`map_jobs(fn, jobs, workers=..., executor="local" | "ray")` yields results as they finish (in no
+particular order), so the caller can append each finished episode to `results.jsonl` at once. A job
+is a plain value (for the runner: settings, seed, methods); a deterministic `fn` gives identical
+results on either executor, so a run can move between a laptop and a cluster without changing its
+numbers. Python objects travel to workers by the executor's own serialization (multiprocessing's,
+ray's) — that is process plumbing, not sparkd's wire, which stays msgpack.
+
+`ray` is an optional dependency (`pip install sparkd[cluster]`) imported only when asked for.
+"""
+
+from __future__ import annotations
+
+import logging
+import multiprocessing as mp
+from collections.abc import Callable, Iterable, Iterator
+from typing import Any, Literal, TypeVar
+
+log = logging.getLogger(__name__)
+
+J = TypeVar("J")
+R = TypeVar("R")
+
+Executor = Literal["local", "ray"]
+EXECUTORS: tuple[str, ...] = ("local", "ray")
+
+
+class ExecutorError(RuntimeError):
+    """The executor could not be started (unknown name, ray missing, bad cluster address)."""
+
+
+def map_jobs(
+    fn: Callable[[J], R],
+    jobs: Iterable[J],
+    *,
+    workers: int,
+    executor: str = "local",
+    address: str | None = None,
+) -> Iterator[R]:
+    """Run `fn(job)` for every job and yield each result as soon as it is ready (order-free).
+
+    `local`: `workers <= 1` (or a single job) runs in-process, else a spawn-context process pool.
+    `ray`: connects to `address` (e.g. "auto" or "ray://head:10001") or starts a private local
+    cluster with `num_cpus=workers`; at most `workers` tasks are in flight at a time.
+    `fn` must be importable by name (a module-level function) for either pool.
+    """
+    if workers < 1:
+        raise ValueError(f"workers must be >= 1, got {workers}")
+    if executor not in EXECUTORS:
+        import difflib
+
+        near = difflib.get_close_matches(executor, EXECUTORS, n=1)
+        hint = f"; did you mean {near[0]!r}?" if near else ""
+        raise ExecutorError(f"unknown executor {executor!r}{hint} (known: {list(EXECUTORS)})")
+    job_list = list(jobs)
+    if executor == "ray":
+        return _map_ray(fn, job_list, workers, address)
+    return _map_local(fn, job_list, workers)
+
+
+def _map_local(fn: Callable[[J], R], jobs: list[J], workers: int) -> Iterator[R]:
+    if workers <= 1 or len(jobs) <= 1:
+        for job in jobs:
+            yield fn(job)
+        return
+    # spawn, not fork: workers start clean (no inherited zenoh sessions, threads or torch state).
+    with mp.get_context("spawn").Pool(min(workers, len(jobs))) as pool:
+        yield from pool.imap_unordered(fn, jobs)
+
+
+def _import_ray() -> Any:
+    try:
+        import ray
+    except ImportError as exc:
+        raise ExecutorError(
+            "executor 'ray' needs the ray package: pip install sparkd[cluster]"
+        ) from exc
+    return ray
+
+
+def _call(fn: Callable[[J], R], job: J) -> R:
+    """Ray task body: `ray.remote` wraps only Python functions, this also runs builtins/partials."""
+    return fn(job)
+
+
+def _map_ray(fn: Callable[[J], R], jobs: list[J], workers: int, address: str | None) -> Iterator[R]:
+    ray = _import_ray()
+    if not jobs:
+        return
+    started_here = not ray.is_initialized()
+    if started_here:
+        init: dict[str, Any] = {"include_dashboard": False, "log_to_driver": False}
+        if address is None:
+            init["num_cpus"] = workers
+        else:
+            init["address"] = address
+        try:
+            ray.init(**init)
+        except ConnectionError as exc:
+            raise ExecutorError(f"cannot reach the ray cluster at {address!r}: {exc}") from exc
+    try:
+        remote = ray.remote(num_cpus=1)(_call)
+        pending = iter(jobs)
+        in_flight: list[Any] = []
+        # Bounded submission: a 10 000-episode suite does not put 10 000 tasks in ray's queue.
+        for job in pending:
+            in_flight.append(remote.remote(fn, job))
+            if len(in_flight) >= workers:
+                break
+        while in_flight:
+            done, in_flight = ray.wait(in_flight, num_returns=1)
+            for ref in done:
+                yield ray.get(ref)
+            for job in pending:
+                in_flight.append(remote.remote(fn, job))
+                break
+    finally:
+        if started_here:
+            ray.shutdown()

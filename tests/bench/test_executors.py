@@ -1,0 +1,105 @@
+"""map_jobs on the in-process, process-pool and ray executors: same results, any order."""
+
+from __future__ import annotations
+
+import importlib.util
+import zlib
+from typing import Any
+
+import pytest
+
+from sparkd.bench.executors import ExecutorError, map_jobs
+
+HAS_RAY = importlib.util.find_spec("ray") is not None
+
+# Fields that measure wall time or the software build, not the episode's outcome.
+TIMING_FIELDS = {"wall_s", "compute_s", "version"}
+
+
+def square_plus_seed(job: tuple[int, int]) -> dict[str, int]:
+    seed, x = job
+    return {"seed": seed, "value": x * x + seed}
+
+
+def _jobs(n: int) -> list[tuple[int, int]]:
+    return [(s, 3 * s + 1) for s in range(n)]
+
+
+def _by_seed(results: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    return sorted(results, key=lambda r: (r["seed"], r.get("method", "")))
+
+
+def test_local_in_process_and_pool_agree() -> None:
+    jobs = _jobs(5)
+    serial = list(map_jobs(square_plus_seed, jobs, workers=1))
+    assert serial == [square_plus_seed(j) for j in jobs]  # in-process keeps job order
+    pooled = list(map_jobs(square_plus_seed, jobs, workers=2))
+    assert _by_seed(pooled) == serial
+
+
+def test_bad_arguments_are_explained() -> None:
+    with pytest.raises(ExecutorError, match="did you mean 'ray'"):
+        map_jobs(square_plus_seed, _jobs(1), workers=1, executor="rya")
+    with pytest.raises(ValueError, match="workers must be >= 1"):
+        map_jobs(square_plus_seed, _jobs(1), workers=0)
+
+
+def test_empty_job_list_yields_nothing() -> None:
+    assert list(map_jobs(square_plus_seed, [], workers=2)) == []
+
+
+def test_ray_missing_gives_install_hint(monkeypatch: pytest.MonkeyPatch) -> None:
+    import builtins
+
+    real_import = builtins.__import__
+
+    def no_ray(name: str, *args: Any, **kwargs: Any) -> Any:
+        if name == "ray" or name.startswith("ray."):
+            raise ImportError("No module named 'ray'")
+        return real_import(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", no_ray)
+    with pytest.raises(ExecutorError, match=r"pip install sparkd\[cluster\]"):
+        list(map_jobs(square_plus_seed, _jobs(2), workers=1, executor="ray"))
+
+
+def _oracle_jobs() -> list[Any] | None:
+    try:
+        from sparkd.bench.runner import BenchSettings, _job
+    except ImportError:
+        return None
+    lo = 200_000  # first seed of the test split
+    settings = BenchSettings(task="pointnav", methods=("pathfollower",), episodes=2)
+    return [_job, [(settings, lo + i, ("pathfollower",)) for i in range(2)]]
+
+
+def _strip_timing(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    return [{k: v for k, v in r.items() if k not in TIMING_FIELDS} for r in rows]
+
+
+@pytest.mark.skipif(not HAS_RAY, reason="ray not installed (pip install sparkd[cluster])")
+def test_ray_local_cluster_matches_local() -> None:
+    """One private 2-CPU ray cluster for both checks, so the test pays ray's start-up once."""
+    import ray
+
+    assert not ray.is_initialized()
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    try:
+        # Ray workers cannot import this test module, so the deterministic function is a
+        # stdlib one; the oracle episodes below exercise a real sparkd job.
+        jobs = [f"episode-{i}".encode() for i in range(6)]
+        local = list(map_jobs(zlib.crc32, jobs, workers=1))
+        remote = list(map_jobs(zlib.crc32, jobs, workers=2, executor="ray"))
+        assert sorted(remote) == sorted(local) and len(set(local)) == 6
+        assert ray.is_initialized()  # map_jobs leaves a cluster it did not start running
+
+        oracle = _oracle_jobs()
+        if oracle is not None:
+            fn, ojobs = oracle
+            local_rows = [r for rows in map_jobs(fn, ojobs, workers=1) for r in rows]
+            ray_rows = [r for rows in map_jobs(fn, ojobs, workers=2, executor="ray") for r in rows]
+            assert len(local_rows) == 2
+            assert _by_seed(_strip_timing(ray_rows)) == _by_seed(_strip_timing(local_rows))
+    finally:
+        ray.shutdown()
+    assert not ray.is_initialized()
