@@ -1,0 +1,286 @@
+"""The benchmark runner: methods × episodes of a split → `results.jsonl` and `summary.json`.
+
+One job is one episode seed: the worker builds the episode and its scene once and runs every
+requested method on it (so methods are paired on identical episodes), returning one row per
+method. Rows are appended to `DIR/results.jsonl` as they finish; a rerun skips the
+(episode_id, method, mode) rows already there. `summary.json` follows DESIGN §8. Methods come
+from a registry (`METHODS`) so later issues can add learned planners beside the oracles.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import multiprocessing as mp
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+import sparkd
+from sparkd.bench.metrics import aggregate, bootstrap_ci, episode_metrics, paired_bootstrap_diff
+from sparkd.sim.config import SimSettings
+from sparkd.sim.world import World, WorldSettings
+
+log = logging.getLogger(__name__)
+
+SCHEMA_VERSION = "1"
+
+
+@dataclass(frozen=True)
+class MethodSpec:
+    """How to run one method: a controller factory `make(world)` with `.plan(world) -> (H,3)`."""
+
+    name: str
+    make: Callable[[Any], Any]
+    auto_stop: bool = True  # stop once within `stop_radius` of the goal (the oracles' rule)
+    privileged: bool = True  # uses the map / true pedestrian state (gray rows in the paper)
+    tasks: tuple[str, ...] = ("pointnav", "vln")
+
+
+def _oracle(name: str) -> Callable[[Any], Any]:
+    def make(world: Any) -> Any:
+        from sparkd.sim.controllers import make_controller
+
+        return make_controller(name, world)
+
+    return make
+
+
+METHODS: dict[str, MethodSpec] = {
+    n: MethodSpec(n, _oracle(n)) for n in ("pathfollower", "orca", "expert")
+}
+
+
+def get_method(name: str) -> MethodSpec:
+    if name not in METHODS:
+        import difflib
+
+        near = difflib.get_close_matches(name, METHODS, n=1)
+        hint = f"; did you mean {near[0]!r}?" if near else ""
+        raise ValueError(f"unknown method {name!r}{hint} (known: {sorted(METHODS)})")
+    return METHODS[name]
+
+
+def default_sim_settings() -> SimSettings:
+    """The benchmark's pedestrian density (calibrated on the val split, see docs/benchmark.md)."""
+    return SimSettings(ped_density=1.0 / 40.0, ped_min=3, min_encounters=2)
+
+
+@dataclass(frozen=True)
+class BenchSettings:
+    task: str = "pointnav"
+    methods: tuple[str, ...] = ("pathfollower", "orca")
+    modes: tuple[str, ...] = ("idealized",)
+    episodes: int = 100
+    split: str = "test"
+    seed_offset: int = 0
+    workers: int = 1
+    planner_period_s: float = 0.1
+    stop_radius: float = 0.5  # PointNav oracles' auto-stop distance (m)
+    world: WorldSettings = field(default_factory=lambda: WorldSettings(sim=default_sim_settings()))
+
+    @property
+    def sim(self) -> SimSettings:
+        return self.world.sim
+
+    def world_settings(self, method: MethodSpec) -> WorldSettings:
+        return replace(self.world, auto_stop_radius=self.stop_radius if method.auto_stop else None)
+
+
+def run_episode(
+    spec: Any, method: MethodSpec, settings: BenchSettings, scene: Any = None
+) -> dict[str, Any]:
+    """Run `method` on one episode (idealized: the world waits for every plan) → one result row."""
+    world = World(spec, settings.world_settings(method), scene=scene)
+    controller = method.make(world)
+    every = max(round(settings.planner_period_s / world.dt), 1)
+    traj = None
+    while not world.done:
+        if world.steps % every == 0:
+            traj = controller.plan(world)
+        world.step(traj)
+    trace = world.trace()
+    row: dict[str, Any] = {
+        "episode_id": str(spec.episode_id),
+        "seed": int(spec.seed),
+        "task": settings.task,
+        "split": settings.split,
+        "method": method.name,
+        "mode": "idealized",
+        "latency": "zero",
+        **episode_metrics(trace),
+        "end_reason": trace.end_reason,
+        "steps": world.steps,
+        "sim_time_s": round(world.time, 4),
+        "geodesic_m": float(spec.geodesic_m),
+        "path_length_m": round(trace.path_length, 4),
+        "ped_contacts": trace.ped_contacts,
+        "wall_contacts": trace.wall_contacts,
+        "pedestrians": int(world.crowd.n),
+        "trace_hash": trace.hash(),
+        "version": sparkd.__version__,
+    }
+    return {k: (None if isinstance(v, float) and np.isnan(v) else v) for k, v in row.items()}
+
+
+def _job(args: tuple[BenchSettings, int, tuple[str, ...]]) -> list[dict[str, Any]]:
+    settings, seed, methods = args
+    from sparkd.sim.episodes import make_episode
+    from sparkd.sim.scenes import make_scene
+
+    spec = make_episode(settings.task, settings.split, seed, settings.sim)
+    scene = make_scene(spec.scene_kind, spec.scene_seed, settings.sim)
+    return [run_episode(spec, get_method(m), settings, scene) for m in methods]
+
+
+def read_results(path: Path) -> list[dict[str, Any]]:
+    if not path.exists():
+        return []
+    rows = []
+    for line in path.read_text(encoding="utf-8").splitlines():
+        if line.strip():
+            try:
+                rows.append(json.loads(line))
+            except json.JSONDecodeError:
+                log.warning("skipping a torn line in %s", path)
+    return rows
+
+
+def _seeds(settings: BenchSettings) -> list[int]:
+    lo, hi = settings.sim.split_range(settings.split)
+    first = lo + settings.seed_offset
+    if settings.seed_offset < 0 or first + settings.episodes > hi:
+        raise ValueError(
+            f"{settings.split} split holds seeds [{lo}, {hi}); offset {settings.seed_offset} "
+            f"+ {settings.episodes} episodes overflows"
+        )
+    return list(range(first, first + settings.episodes))
+
+
+def run_bench(settings: BenchSettings, out: Path, progress: bool = True) -> dict[str, Any]:
+    """Run (or resume) the benchmark into `out`; returns the summary (also written)."""
+    for m in settings.methods:
+        get_method(m)
+    for mode in settings.modes:
+        if mode != "idealized":
+            raise ValueError(
+                f"mode {mode!r} is not available for the oracle methods yet; use idealized"
+            )
+    out.mkdir(parents=True, exist_ok=True)
+    results = out / "results.jsonl"
+    seeds = _seeds(settings)
+    done = {
+        (r["seed"], r["method"], r["mode"])
+        for r in read_results(results)
+        if r.get("task") == settings.task
+    }
+    jobs = []
+    for seed in seeds:
+        todo = tuple(m for m in settings.methods if (seed, m, "idealized") not in done)
+        if todo:
+            jobs.append((settings, seed, todo))
+    total = sum(len(j[2]) for j in jobs)
+    with results.open("a", encoding="utf-8") as f, _progress(total, progress) as bar:
+        for rows in _map(jobs, settings.workers):
+            for row in rows:
+                f.write(json.dumps(row) + "\n")
+                bar.update(1)
+            f.flush()
+    summary = summarize(read_results(results), settings, seeds)
+    (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n", encoding="utf-8")
+    return summary
+
+
+def _map(jobs: Sequence[Any], workers: int) -> Iterator[list[dict[str, Any]]]:
+    if workers <= 1 or len(jobs) <= 1:
+        for j in jobs:
+            yield _job(j)
+        return
+    with mp.get_context("spawn").Pool(min(workers, len(jobs))) as pool:
+        yield from pool.imap_unordered(_job, jobs)
+
+
+class _NoBar:
+    def update(self, n: int) -> None:
+        pass
+
+    def __enter__(self) -> _NoBar:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        pass
+
+
+def _progress(total: int, enabled: bool) -> Any:
+    if not enabled:
+        return _NoBar()
+    from tqdm import tqdm
+
+    return tqdm(total=total, desc="bench", unit="ep", leave=False)
+
+
+def summarize(
+    rows: Sequence[dict[str, Any]], settings: BenchSettings, seeds: Sequence[int]
+) -> dict[str, Any]:
+    """DESIGN §8 summary of the rows of this run's seeds, with paired CIs against the first method."""
+    wanted = set(seeds)
+    rows = [r for r in rows if r.get("task") == settings.task and r["seed"] in wanted]
+    cells = []
+    by_method: dict[tuple[str, str], dict[int, dict[str, Any]]] = {}
+    for m in settings.methods:
+        for mode in settings.modes:
+            mine = {r["seed"]: r for r in rows if r["method"] == m and r["mode"] == mode}
+            by_method[(m, mode)] = mine
+            vals = [{k: (np.nan if v is None else v) for k, v in r.items()} for r in mine.values()]
+            agg = aggregate(vals)
+            cells.append(
+                {
+                    "task": settings.task,
+                    "method": m,
+                    "mode": mode,
+                    "latency": "zero",
+                    "episodes": len(mine),
+                    "split": settings.split,
+                    "seeds": [min(seeds), max(seeds)] if seeds else [],
+                    "privileged": METHODS[m].privileged if m in METHODS else False,
+                    **{k: _num(agg[k]) for k in ("SR", "NE", "SPL", "PSC", "Col", "AvgD")},
+                    **{k: _num(agg[k]) for k in ("lat_avg", "lat_max", "disp_avg", "disp_max")},
+                    "ci95": {
+                        k: [_num(x) for x in bootstrap_ci([r[k] for r in mine.values()])]
+                        for k in ("SR", "SPL", "Col")
+                    },
+                }
+            )
+    paired = []
+    base = settings.methods[0]
+    for m in settings.methods[1:]:
+        a, b = by_method[(m, "idealized")], by_method[(base, "idealized")]
+        common = sorted(set(a) & set(b))
+        for k in ("SR", "SPL", "Col"):
+            d = paired_bootstrap_diff([a[s][k] for s in common], [b[s][k] for s in common])
+            paired.append(
+                {
+                    "a": m,
+                    "b": base,
+                    "metric": k,
+                    "episodes": len(common),
+                    **{x: _num(v) for x, v in d.items()},
+                }
+            )
+    return {
+        "version": sparkd.__version__,
+        "schema": SCHEMA_VERSION,
+        "cells": cells,
+        "paired": paired,
+    }
+
+
+def _num(x: float) -> float | None:
+    return None if x is None or not np.isfinite(x) else round(float(x), 4)
+
+
+def settings_with(base: BenchSettings, **overrides: Any) -> BenchSettings:
+    return replace(base, **{k: v for k, v in overrides.items() if v is not None})

@@ -1,0 +1,64 @@
+"""`sparkd bench` end to end in a subprocess: results.jsonl, summary.json, and resuming."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+CELL_KEYS = {
+    "task", "method", "mode", "latency", "episodes", "SR", "NE", "SPL", "PSC", "Col", "AvgD",
+    "lat_avg", "lat_max", "disp_avg", "disp_max", "ci95",
+}  # fmt: skip
+
+
+def _bench(out: Path, *extra: str) -> subprocess.CompletedProcess[str]:
+    cmd = [sys.executable, "-m", "sparkd", "bench", "--task", "pointnav", "--split", "val",
+           "--methods", "pathfollower,orca", "--episodes", "3", "--out", str(out), "--json",
+           "--no-progress", *extra]  # fmt: skip
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=240, check=False)
+
+
+@pytest.mark.slow
+def test_bench_writes_results_and_resumes(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    p = _bench(out)
+    assert p.returncode == 0, p.stderr
+    summary = json.loads(p.stdout)
+    rows = [json.loads(x) for x in (out / "results.jsonl").read_text().splitlines()]
+    assert len(rows) == 6
+    assert {(r["method"], r["mode"]) for r in rows} == {
+        ("pathfollower", "idealized"),
+        ("orca", "idealized"),
+    }
+    assert len({r["episode_id"] for r in rows}) == 3
+    assert summary == json.loads((out / "summary.json").read_text())
+    assert isinstance(summary["version"], str)
+    for cell in summary["cells"]:
+        assert set(cell) >= CELL_KEYS
+        assert cell["episodes"] == 3 and cell["latency"] == "zero" and cell["mode"] == "idealized"
+        assert 0 <= cell["SR"] <= 100 and 0 <= cell["Col"] <= 100
+        lo, hi = cell["ci95"]["SR"]
+        assert lo <= cell["SR"]
+        assert cell["SR"] <= hi
+
+    # A rerun finds every row done: nothing appended, same summary.
+    again = _bench(out)
+    assert again.returncode == 0, again.stderr
+    assert len((out / "results.jsonl").read_text().splitlines()) == 6
+    assert json.loads(again.stdout)["cells"] == summary["cells"]
+
+    # Asking for one more episode runs only that one.
+    more = _bench(out, "--episodes", "4")
+    assert more.returncode == 0, more.stderr
+    assert len((out / "results.jsonl").read_text().splitlines()) == 8
+
+
+def test_bench_rejects_unknown_method(tmp_path: Path) -> None:
+    cmd = [sys.executable, "-m", "sparkd", "bench", "--methods", "pathfolower", "--episodes", "1",
+           "--out", str(tmp_path), "--no-progress"]  # fmt: skip
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=120, check=False)
+    assert p.returncode == 2 and "did you mean 'pathfollower'" in p.stderr
