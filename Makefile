@@ -3,7 +3,7 @@ PY ?= python3
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
-STRICT := sparkd/wire sparkd/bus sparkd/clock.py sparkd/config.py clients/python/sparkd_client/wire
+STRICT := sparkd/wire sparkd/bus sparkd/clock.py sparkd/config.py sparkd/api clients/python/sparkd_client/wire
 
 .PHONY: venv demo test lint typecheck pytest clean
 

@@ -1,0 +1,84 @@
+"""The episode-control message: which method/task the components run, published by the daemon.
+
+The wire schema has no message saying *how* an episode is run (stream vs. wta, PointNav goal), so
+the daemon publishes this small, versioned JSON document on ``{prefix}/{robot}/episode`` (and
+republishes it every heartbeat, so a restarted component picks it up). It is validated with
+pydantic on receipt; a bad one is counted as bad like any other payload. Not pickle, not free text.
+"""
+
+from __future__ import annotations
+
+import logging
+import threading
+from typing import Literal
+
+import zenoh
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
+
+from sparkd.bus.counters import BusCounters
+
+log = logging.getLogger(__name__)
+
+CONTROL_VERSION = 1
+
+
+class EpisodeControl(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    v: Literal[1] = 1
+    seq: int = Field(default=0, ge=0)
+    stamp: float = 0.0
+    episode_id: str = Field(default="", max_length=128)
+    active: bool = False
+    task: Literal["pointnav", "vln"] = "vln"
+    method: Literal["stream", "wta", "meanpool", "single", "s1"] = "stream"
+    latency: str = Field(default="zero", max_length=64)
+    goal: tuple[float, float] | None = None  # world frame, PointNav only
+
+
+def control_key(prefix: str, robot: str) -> str:
+    return f"{prefix}/{robot}/episode"
+
+
+class ControlPublisher:
+    def __init__(self, session: zenoh.Session, key: str, counters: BusCounters) -> None:
+        self.key = key
+        self._counters = counters
+        self._pub = session.declare_publisher(key, congestion_control=zenoh.CongestionControl.BLOCK)
+        self._seq = 0
+        self._lock = threading.Lock()
+        self.current = EpisodeControl()
+
+    def put(self, ctl: EpisodeControl | None = None) -> None:
+        with self._lock:
+            if ctl is not None:
+                self.current = ctl
+            self._seq += 1
+            msg = self.current.model_copy(update={"seq": self._seq})
+            self._pub.put(msg.model_dump_json().encode())
+        self._counters.sent(self.key)
+
+    def close(self) -> None:
+        self._pub.undeclare()  # type: ignore[no-untyped-call]
+
+
+class ControlSubscriber:
+    """Keeps the newest valid EpisodeControl; `latest` is the idle default before any arrives."""
+
+    def __init__(self, session: zenoh.Session, key: str, counters: BusCounters) -> None:
+        self.key = key
+        self._counters = counters
+        self.latest = EpisodeControl()
+        self._sub = session.declare_subscriber(key, self._on_sample)
+
+    def _on_sample(self, sample: zenoh.Sample) -> None:
+        try:
+            msg = EpisodeControl.model_validate_json(sample.payload.to_bytes())
+        except (ValidationError, ValueError):
+            self._counters.bad(self.key)
+            return
+        self._counters.received(self.key, msg.seq)
+        self.latest = msg
+
+    def close(self) -> None:
+        self._sub.undeclare()  # type: ignore[no-untyped-call]

@@ -1,0 +1,190 @@
+"""The planner process: every `planner.period_s` of clock time, plan on the freshest inputs.
+
+It never waits for the reasoner. Each period it takes the latest observation (zenoh latest-value
+subscriber) and the newest slots — from the shared-memory `SlotBuffer` the reasoner writes on this
+host, or from the `bridge/slots` zenoh feeder when the reasoner runs elsewhere (whichever is newer)
+— runs `FlowPlanner.plan` and publishes `plan/traj` with the slot version and age it used. Slots
+older than `planner.max_slot_age_s` are not used: the plan falls back to no-goal mode and is
+flagged (`fallback=True`). PointNav (`s1`) plans with the episode's point goal in the robot frame.
+
+Under the sim clock an output is released only once the clock reaches its `available` stamp
+(start + latency-model cost), so consumers see it when a real planner would have finished.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections import deque
+from typing import Any
+
+import numpy as np
+
+from sparkd.bus.pubsub import Subscriber
+from sparkd.bus.slot_buffer import SlotBuffer, SlotBufferError
+from sparkd.clock import LatencyModel, WallClock
+from sparkd.runtime.component import Component, run_component
+from sparkd.wire import BridgeSlots, Obs, PlanTraj
+
+log = logging.getLogger(__name__)
+
+NAME = "planner"
+
+
+def slot_buffer_name(prefix: str, robot: str) -> str:
+    return f"sparkd-{prefix.replace('/', '-')}-{robot}-slots"
+
+
+class SlotSource:
+    """Newest slots from shared memory or the zenoh feeder; never blocks."""
+
+    def __init__(self, comp: Component) -> None:
+        self._comp = comp
+        self._name = slot_buffer_name(comp.keys.prefix, comp.keys.robot)
+        self._buf: SlotBuffer | None = None
+        self._next_attach = 0.0
+        self._wall = WallClock()
+        self._feed = comp.closing(
+            Subscriber(
+                comp.session,
+                comp.keys.bridge_slots,
+                latest=True,
+                counters=comp.counters,
+                msg_type=BridgeSlots,
+            )
+        )
+
+    def _attach(self) -> None:
+        now = self._wall.now()
+        if self._buf is not None or now < self._next_attach:
+            return
+        self._next_attach = now + 1.0
+        try:
+            self._buf = SlotBuffer.attach(self._name)
+        except (SlotBufferError, OSError, ValueError):
+            self._buf = None
+
+    def read(self, now: float) -> tuple[np.ndarray, int, int, float] | None:
+        """(slots (N, d), cycle, k, stamp) of the newest version, or None."""
+        self._attach()
+        best: tuple[np.ndarray, int, int, float] | None = None
+        if self._buf is not None:
+            try:
+                r = self._buf.read(now)
+            except Exception:  # the reasoner restarted and re-created the block
+                self._buf.close()
+                self._buf = None
+                r = None
+            if r is not None:
+                best = (r.value, r.cycle, r.k, r.stamp)
+        msg = self._feed.latest()
+        if msg is not None and (best is None or (msg.cycle, msg.k) > (best[1], best[2])):
+            best = (np.asarray(msg.slots), int(msg.cycle), int(msg.k), float(msg.available))
+        return best
+
+    def close(self) -> None:
+        if self._buf is not None:
+            self._buf.close()
+            self._buf = None
+
+
+def _robot_frame(pose: np.ndarray, goal_xy: tuple[float, float]) -> np.ndarray:
+    x, y, yaw = (float(v) for v in pose)
+    dx, dy = goal_xy[0] - x, goal_xy[1] - y
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([c * dx + s * dy, -s * dx + c * dy], dtype=np.float32)  # (2,)
+
+
+def main(comp: Component) -> None:
+    from sparkd.models.planner import FlowPlanner, PointGoal, SlotGoal
+
+    pcfg: dict[str, Any] = dict(comp.cfg.get("planner", {}))
+    period = float(pcfg.get("period_s", 0.1))
+    max_age = float(pcfg.get("max_slot_age_s", 3.0))
+    n_cand = int(pcfg.get("n_candidates", 16))
+    steps = int(pcfg.get("steps", 5))
+    planner = FlowPlanner.load(pcfg.get("checkpoint"))
+    comp.extra_values = lambda: {"models_loaded": 1.0}
+    assert comp.control is not None
+    control = comp.control
+
+    obs_sub = comp.closing(
+        Subscriber(comp.session, comp.keys.obs, latest=True, counters=comp.counters, msg_type=Obs)
+    )
+    slots = comp.closing(SlotSource(comp))
+    pub = comp.publisher(comp.keys.plan_traj)
+    wall = WallClock()
+    pending: deque[PlanTraj] = deque()
+    latency_spec = "zero"
+    latency = LatencyModel.from_spec("zero")
+    next_plan = -1.0
+    seed = 0
+    for now in comp.ticks(period):
+        while pending and pending[0].available <= now + 1e-9:
+            pub.put(pending.popleft())
+        if now + 1e-9 < next_plan:
+            continue
+        next_plan = now + period if next_plan < 0 else max(next_plan + period, now)
+        ctl = control.latest
+        if ctl.method == "single":
+            continue  # reason-then-act: the simulator executes the VLM's text action
+        obs = obs_sub.latest()
+        if obs is None or (ctl.active and obs.episode_id != ctl.episode_id):
+            continue
+        if ctl.latency != latency_spec:
+            try:
+                latency, latency_spec = LatencyModel.from_spec(ctl.latency), ctl.latency
+            except ValueError:
+                log.error("bad latency spec %r; using zero", ctl.latency)
+                latency, latency_spec = LatencyModel.from_spec("zero"), ctl.latency
+        goal: Any = None
+        fallback = False
+        slot_cycle, slot_k, slot_age = -1, -1, 0.0
+        if ctl.method == "s1" and ctl.goal is not None:
+            goal = PointGoal(_robot_frame(obs.pose, ctl.goal))
+        else:
+            got = slots.read(now)
+            if got is not None and now - got[3] <= max_age:
+                value, slot_cycle, slot_k, stamp = got
+                slot_age = max(0.0, now - stamp)
+                goal = SlotGoal(value)
+            else:
+                fallback = True  # no (fresh) guidance: no-goal mode, flagged
+                if got is not None:
+                    slot_age = max(0.0, now - got[3])
+        t0 = wall.now()
+        seed += 1
+        try:
+            res = planner.plan(
+                np.asarray(obs.rgb),
+                np.asarray(obs.depth, dtype=np.float32),
+                goal,
+                n_candidates=n_cand,
+                steps=steps,
+                seed=seed,
+            )
+        except ValueError as e:  # e.g. slots of another shape than this planner's
+            log.error("plan failed: %s", e)
+            continue
+        measured = wall.now() - t0
+        available = now + (measured if comp.sim is None else latency.cost("plan", measured))
+        msg = PlanTraj(
+            stamp=now,
+            available=available,
+            traj=np.asarray(res.traj, np.float32),
+            candidates=np.asarray(res.candidates, np.float32),
+            scores=np.asarray(res.scores, np.float32),
+            slot_cycle=slot_cycle,
+            slot_k=slot_k,
+            slot_age=slot_age,
+            obs_stamp=float(obs.stamp),
+            compute_s=measured,
+            fallback=fallback,
+        )
+        if comp.sim is not None and available > now + 1e-9:
+            pending.append(msg)
+        else:
+            pub.put(msg)
+
+
+if __name__ == "__main__":
+    raise SystemExit(run_component(main, NAME))

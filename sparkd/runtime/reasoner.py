@@ -1,0 +1,254 @@
+"""The reasoner process: VLM generation cycles, streaming hidden states and slots per token.
+
+Cycles run back to back: one starts when the previous has ended (in clock time) and at least
+`reasoner.min_cycle_s` has passed since the previous start. A cycle takes the latest instruction
+and the 8 most recent observed frames and decodes with `VlmReasoner.generate`; for every token k
+it publishes `vlm/token` and `vlm/hidden` (h_L^(k), float16) and, for `stream` / `meanpool`, runs
+the bridge over H^(1:k) and publishes `bridge/slots` (also written to the shared-memory
+`SlotBuffer` the planner reads on this host). `wta` runs the bridge once, on H^(1:K), at the end of
+the cycle. `single` only streams tokens (the simulator executes the final text action); `s1`
+needs no reasoner, which then idles.
+
+Clock. Under the wall clock everything is published as soon as it is computed. Under the sim
+clock the whole cycle is computed within one tick and each output is stamped
+`available = start + cost` (latency model: prefill, then per token the token and bridge costs);
+outputs are released at the first tick whose time reaches their stamp, so a W-t-A planner sees
+the new guidance only when the cycle has "really" ended.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import logging
+import os
+from collections import deque
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from sparkd.bus.pubsub import Subscriber
+from sparkd.bus.slot_buffer import SlotBuffer, SlotBufferError
+from sparkd.clock import LatencyModel, WallClock
+from sparkd.runtime.component import Component, run_component
+from sparkd.runtime.planner import slot_buffer_name
+from sparkd.wire import BridgeSlots, Instruction, Obs, VlmHidden, VlmToken
+
+log = logging.getLogger(__name__)
+
+NAME = "reasoner"
+N_FRAMES = 8
+
+
+@dataclass
+class Out:
+    available: float
+    msg: Any
+    slots: np.ndarray | None = None  # also written to the slot buffer when released
+
+
+class Reasoner:
+    def __init__(self, comp: Component) -> None:
+        from sparkd.models.bridge import LatentBridge
+        from sparkd.models.vlm import VlmReasoner
+
+        self.comp = comp
+        rcfg: dict[str, Any] = dict(comp.cfg.get("reasoner", {}))
+        self.min_cycle = float(rcfg.get("min_cycle_s", 0.5))
+        self.max_tokens = rcfg.get("max_tokens")
+        self.vlm = VlmReasoner.load(rcfg.get("checkpoint"))
+        self._bridge_cls = LatentBridge
+        self._bridges: dict[str, Any] = {"xattn": LatentBridge.load(rcfg.get("bridge_checkpoint"))}
+        layers = len(self.vlm.stream_layers)
+        probe = self._bridges["xattn"](np.zeros((1, layers, self.vlm.hidden_dim), np.float32))
+        self.slot_shape: tuple[int, int] = tuple(probe.shape)  # type: ignore[assignment]
+        name = slot_buffer_name(comp.keys.prefix, comp.keys.robot)
+        _unlink_stale(name)
+        try:
+            self.buffer: SlotBuffer | None = comp.closing(
+                SlotBuffer.create(name, self.slot_shape, np.float32)
+            )
+        except (SlotBufferError, OSError) as e:
+            log.warning("no shared-memory slot buffer (%s); zenoh only", e)
+            self.buffer = None
+        keys, c = comp.keys, comp.counters
+        self.obs = comp.closing(
+            Subscriber(comp.session, keys.obs, latest=True, counters=c, msg_type=Obs)
+        )
+        self.instr = comp.closing(
+            Subscriber(
+                comp.session, keys.instruction, latest=True, counters=c, msg_type=Instruction
+            )
+        )
+        self.pub_token = comp.publisher(keys.vlm_token)
+        self.pub_hidden = comp.publisher(keys.vlm_hidden)
+        self.pub_slots = comp.publisher(keys.bridge_slots)
+        self.frames: deque[np.ndarray] = deque(maxlen=N_FRAMES)
+        self._last_obs_seq = -1
+        self._episode = ""
+        self.cycle = 0
+        self.pending: deque[Out] = deque()
+        self.next_start = -1e18
+        self.wall = WallClock()
+        self._latency_spec = ""
+        self.latency = LatencyModel.from_spec("zero")
+
+    def bridge(self, kind: str) -> Any:
+        if kind not in self._bridges:
+            self._bridges[kind] = self._bridge_cls.load(kind=kind)
+        return self._bridges[kind]
+
+    def _collect_frame(self) -> Obs | None:
+        obs = self.obs.latest()
+        if obs is None:
+            return None
+        if obs.episode_id != self._episode:  # new episode: old frames are another place
+            self.frames.clear()
+            self._episode = obs.episode_id
+        if obs.seq != self._last_obs_seq:
+            self._last_obs_seq = obs.seq
+            self.frames.append(np.asarray(obs.rgb))
+        return obs
+
+    def release(self, now: float) -> None:
+        while self.pending and self.pending[0].available <= now + 1e-9:
+            self._emit(self.pending.popleft())
+
+    def _emit(self, out: Out) -> None:
+        if isinstance(out.msg, VlmToken):
+            self.pub_token.put(out.msg)
+        elif isinstance(out.msg, VlmHidden):
+            self.pub_hidden.put(out.msg)
+        else:
+            self.pub_slots.put(out.msg)
+            if self.buffer is not None and out.slots is not None:
+                m = out.msg
+                self.buffer.write(out.slots, m.cycle, m.k, m.available)
+
+    def step(self, now: float) -> None:
+        """Called every tick (sim) or every few ms (wall)."""
+        obs = self._collect_frame()
+        self.release(now)
+        if self.pending or now + 1e-9 < self.next_start:
+            return
+        assert self.comp.control is not None
+        ctl = self.comp.control.latest
+        if ctl.method == "s1":
+            return
+        instr = self.instr.latest()
+        if obs is None or instr is None or not self.frames:
+            return
+        if ctl.active and (instr.episode_id != ctl.episode_id or obs.episode_id != ctl.episode_id):
+            return
+        if ctl.latency != self._latency_spec:
+            try:
+                self.latency = LatencyModel.from_spec(ctl.latency)
+            except ValueError:
+                log.error("bad latency spec %r; using zero", ctl.latency)
+                self.latency = LatencyModel.from_spec("zero")
+            self._latency_spec = ctl.latency
+        self.next_start = now + self.min_cycle
+        self.cycle += 1
+        self.run_cycle(now, ctl.method, instr.text, float(obs.stamp))
+        self.release(now)  # zero-cost outputs belong to this very tick
+
+    def run_cycle(self, start: float, method: str, text: str, obs_stamp: float) -> None:
+        sim = self.comp.sim is not None
+        frames = np.stack(list(self.frames))  # (F, h, w, 3)
+        kind = "meanpool" if method == "meanpool" else "xattn"
+        per_token = method in ("stream", "meanpool")
+        use_bridge = method != "single"
+        bridge = self.bridge(kind) if use_bridge else None
+        layers = tuple(int(x) for x in self.vlm.stream_layers)
+        hist: list[np.ndarray] = []
+        t = start
+        t_mark = self.wall.now()
+        first = True
+        for step in self.vlm.generate(frames, text, self.max_tokens):
+            if self.comp.stop.is_set():
+                return
+            measured = self.wall.now() - t_mark
+            if sim:
+                if first:
+                    t += self.latency.cost("prefill", measured)
+                else:
+                    t += self.latency.cost("token", measured)
+            else:
+                t = self.wall.now()
+            first = False
+            hidden = np.asarray(step.hidden, np.float32)  # (L, D)
+            self._out(
+                Out(
+                    t,
+                    VlmToken(
+                        stamp=t,
+                        available=t,
+                        cycle=self.cycle,
+                        k=step.k,
+                        token_id=step.token_id,
+                        text=step.text,
+                        final=step.final,
+                    ),
+                )
+            )
+            if hidden.shape[0] == len(layers) and hidden.size:
+                hist.append(hidden)
+                self._out(
+                    Out(
+                        t,
+                        VlmHidden(
+                            stamp=t,
+                            available=t,
+                            cycle=self.cycle,
+                            k=step.k,
+                            layers=layers,
+                            hidden=hidden.astype(np.float16),
+                        ),
+                    )
+                )
+            if bridge is not None and hist and (per_token or step.final):
+                b0 = self.wall.now()
+                slots = np.asarray(bridge(np.stack(hist)), np.float32)  # (N, d) from H^(1:k)
+                t = (
+                    t + self.latency.cost("bridge", self.wall.now() - b0)
+                    if sim
+                    else self.wall.now()
+                )
+                msg = BridgeSlots(
+                    stamp=t,
+                    available=t,
+                    cycle=self.cycle,
+                    k=step.k,
+                    slots=slots,
+                    obs_stamp=obs_stamp,
+                    final=step.final,
+                )
+                self._out(Out(t, msg, slots))
+            t_mark = self.wall.now()
+        # The next cycle may start once this one has ended in clock time.
+        self.next_start = max(self.next_start, t)
+
+    def _out(self, out: Out) -> None:
+        if self.comp.sim is None:
+            self._emit(out)
+        else:
+            self.pending.append(out)
+
+
+def _unlink_stale(name: str) -> None:
+    """A reasoner killed with -9 leaves its block behind; the new one replaces it."""
+    path = f"/dev/shm/{name}"
+    if os.path.exists(path):
+        with contextlib.suppress(OSError):
+            os.unlink(path)
+
+
+def main(comp: Component) -> None:
+    r = Reasoner(comp)
+    comp.extra_values = lambda: {"models_loaded": 1.0, "cycle": float(r.cycle)}
+    for now in comp.ticks(0.01):
+        r.step(now)
+
+
+if __name__ == "__main__":
+    raise SystemExit(run_component(main, NAME))
