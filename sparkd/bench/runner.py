@@ -65,8 +65,11 @@ def get_method(name: str) -> MethodSpec:
 
 
 def default_sim_settings() -> SimSettings:
-    """The benchmark's pedestrian density (calibrated on the val split, see docs/benchmark.md)."""
-    return SimSettings(ped_density=1.0 / 40.0, ped_min=3, min_encounters=2)
+    """The benchmark's world: `SimSettings()` itself (calibrated on val, see docs/benchmark.md).
+
+    Training data, the daemon's simulator and the benchmark share these defaults.
+    """
+    return SimSettings()
 
 
 @dataclass(frozen=True)
@@ -80,7 +83,7 @@ class BenchSettings:
     workers: int = 1
     planner_period_s: float = 0.1
     stop_radius: float = 0.5  # PointNav oracles' auto-stop distance (m)
-    world: WorldSettings = field(default_factory=lambda: WorldSettings(sim=default_sim_settings()))
+    world: WorldSettings = field(default_factory=WorldSettings)
 
     @property
     def sim(self) -> SimSettings:

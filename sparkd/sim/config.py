@@ -8,6 +8,7 @@ density and the seed ranges that separate the train / val / test splits.
 from __future__ import annotations
 
 import itertools
+import math
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
@@ -48,13 +49,25 @@ class SimSettings(BaseModel):
     ped_height: float = Field(1.7, gt=0.0)
     ped_speed: float = Field(1.0, gt=0.0, description="preferred speed (CrowdNav v_pref)")
     ped_time_horizon: float = Field(5.0, gt=0.0)
-    ped_density: float = Field(1.0 / 18.0, gt=0.0, description="pedestrians per free m²")
+    ped_density: float = Field(
+        1.0 / 40.0, gt=0.0, description="pedestrians per free m² (calibrated on val)"
+    )
     ped_min: int = Field(3, ge=0)
     ped_max: int = Field(20, ge=0)
     min_encounters: int = Field(2, ge=0)
+    ped_distracted_share: float = Field(
+        0.15,
+        ge=0.0,
+        le=1.0,
+        description="share of pedestrians that do not see the robot (seeded per episode)",
+    )
     # time
     dt: float = Field(0.05, gt=0.0, description="physics step (s)")
-    max_episode_s: float = Field(60.0, gt=0.0)
+    max_episode_s: float = Field(90.0, gt=0.0, description="cap on every episode's budget")
+    # per-episode time budget: max(min_s, factor · geodesic / robot_nominal_speed + extra_s)
+    time_budget_factor: float = Field(2.5, gt=0.0)
+    time_budget_extra_s: float = Field(10.0, ge=0.0)
+    time_budget_min_s: float = Field(20.0, gt=0.0)
     # tasks
     success_radius_pointnav: float = Field(1.0, gt=0.0)
     success_radius_vln: float = Field(3.0, gt=0.0)
@@ -89,8 +102,17 @@ class SimSettings(BaseModel):
 
     @property
     def max_steps(self) -> int:
-        """Physics steps in one episode at most."""
+        """Physics steps in one episode at most (the cap on every episode's budget)."""
         return round(self.max_episode_s / self.dt)
+
+    def time_budget_s(self, geodesic_m: float) -> float:
+        """An episode's time budget from its start-goal geodesic (s), capped by max_episode_s."""
+        t = self.time_budget_factor * float(geodesic_m) / self.robot_nominal_speed
+        return min(max(self.time_budget_min_s, t + self.time_budget_extra_s), self.max_episode_s)
+
+    def episode_max_steps(self, geodesic_m: float) -> int:
+        """`EpisodeSpec.max_steps` of an episode with this geodesic (the single source of truth)."""
+        return math.ceil(self.time_budget_s(geodesic_m) / self.dt - 1e-9)
 
     def success_radius(self, task: str) -> float:
         if task == "pointnav":

@@ -209,7 +209,7 @@ def make_episode(
             reference_path=ref,
             geodesic_m=round(geo, 4),
             success_radius=s.success_radius(task),
-            max_steps=s.max_steps,
+            max_steps=s.episode_max_steps(geo),
             pedestrians=tuple(peds),
             target_index=target,
             template=template,

@@ -7,6 +7,15 @@ to pedestrians predicted at constant velocity (collision, then personal space, d
 prediction age), progress on the geodesic field toward the goal, the final heading against the
 geodesic descent direction, and smoothness. The best candidate is returned as a robot-frame
 trajectory (H,3); `plan_full` also returns every candidate and its cost.
+
+Pedestrian prediction: constant velocity, except that a walker standing still is predicted to
+walk where it wants to go (its ORCA preferred velocity, privileged), so the expert steps out of
+its way instead of waiting face to face. Optional knobs (off by default: on val they cost more
+SR than they saved collisions) widen the collision test with prediction time, forbid collisions
+predicted within `hard_horizon_s`, and add margin around distracted walkers. When the geodesic
+to the goal has not shrunk for
+`stuck_s`, the expert escapes for `escape_s`: progress counts less and personal space less, so
+it backs off, yields, or squeezes past instead of timing out.
 """
 
 from __future__ import annotations
@@ -28,7 +37,18 @@ class ExpertSettings:
     wall_margin: float = 0.15  # m beyond the body where walls start to cost
     personal_space: float = 1.0  # m, centre distance where pedestrians start to cost
     collision_margin: float = 0.05  # m added to r_robot + r_ped for a predicted collision
+    collision_margin_rate: float = 0.0  # m per s of prediction time added to the margin
+    distracted_margin: float = 0.0  # m more for walkers that do not see the robot (privileged)
     ped_discount: float = 0.85  # per waypoint: later predictions matter less
+    hard_horizon_s: float = 1.0  # predicted collisions this soon cost w_hard
+    w_hard: float = 0.0
+    stalled_speed: float = 0.2  # m/s: slower walkers are predicted along their intent
+    intent_scale: float = 0.6  # fraction of the preferred velocity a stalled walker resumes
+    stuck_s: float = 3.0  # no geodesic progress of `stuck_progress_m` for this long → escape
+    stuck_progress_m: float = 0.3
+    escape_s: float = 2.0
+    escape_progress_scale: float = 0.25
+    escape_personal_scale: float = 0.3
     w_collision: float = 30.0
     w_personal: float = 1.5
     w_wall: float = 4.0
@@ -91,6 +111,29 @@ class Expert:
         self._geo_at = EsdfLookup(self._geo.astype(np.float32), self._origin, self._res)
         self._reach = float(np.abs(self._lattice[:, -1, :2]).max())  # m, farthest candidate end
         self._prev_w = 0.0
+        self._history: list[tuple[float, float]] = []  # (world time, geodesic to goal)
+        self._escape_until = -1.0
+
+    def _escaping(self, now: float, g_now: float) -> bool:
+        """Stuck detection on the geodesic to the goal; True while an escape lasts."""
+        st = self.settings
+        self._history.append((now, g_now))
+        while len(self._history) > 1 and self._history[1][0] <= now - st.stuck_s:
+            self._history.pop(0)
+        t0, g0 = self._history[0]
+        stuck = now - t0 >= st.stuck_s - 1e-9 and g0 - g_now < st.stuck_progress_m
+        if now >= self._escape_until and stuck:
+            self._escape_until = now + st.escape_s
+            self._history = [(now + st.escape_s, g_now)]
+        return now < self._escape_until
+
+    def _predicted_velocities(self, world: Any, peds: np.ndarray) -> np.ndarray:
+        vel = peds[:, 2:].copy()  # (P,2)
+        pref = getattr(world.crowd, "preferred", None)
+        if pref is not None and len(pref) == len(vel):
+            stalled = np.linalg.norm(vel, axis=1) < self.settings.stalled_speed
+            vel[stalled] = self.settings.intent_scale * np.asarray(pref)[stalled]
+        return vel
 
     def plan(self, world: Any) -> np.ndarray:
         return self.plan_full(world).traj
@@ -106,24 +149,36 @@ class Expert:
         wall = st.w_wall * np.clip((st.wall_margin - clear) / st.wall_margin, 0.0, None).sum(1)
         wall += 1e3 * (clear < 0).sum(1)
         # pedestrians at constant velocity
-        peds = world.pedestrian_states()  # (P,4)
+        peds = world.pedestrian_states().copy()  # (P,4)
+        if len(peds):
+            peds[:, 2:] = self._predicted_velocities(world, peds)
+        g_now = float(self._geo_at(pose[:2]))
+        escaping = self._escaping(float(getattr(world, "time", 0.0)), g_now)
+        w_progress = st.w_progress * (st.escape_progress_scale if escaping else 1.0)
+        w_personal = st.w_personal * (st.escape_personal_scale if escaping else 1.0)
         t = st.waypoint_dt * np.arange(1, st.horizon + 1)  # (H,)
         # only pedestrians that can come within personal space of some candidate matter
         reach = self._reach + st.personal_space + t[-1] * np.linalg.norm(peds[:, 2:], axis=1)
-        peds = peds[np.linalg.norm(peds[:, :2] - pose[:2], axis=1) < reach]
+        near = np.linalg.norm(peds[:, :2] - pose[:2], axis=1) < reach
+        blind = np.asarray(getattr(world.crowd, "distracted", np.zeros(len(near), bool)))
+        extra = np.where(blind[near], st.distracted_margin, 0.0) if len(blind) == len(near) else 0.0
+        peds = peds[near]
         ped_cost = np.zeros(len(cand))
         if len(peds):
             pred = peds[None, :, :2] + t[:, None, None] * peds[None, :, 2:]  # (H,P,2)
             d = np.linalg.norm(xy[:, :, None, :] - pred[None], axis=-1)  # (N,H,P)
             disc = st.ped_discount ** np.arange(st.horizon)  # (H,)
-            hit = d < self.robot_radius + float(world.crowd.settings.radius) + st.collision_margin
+            contact = self.robot_radius + float(world.crowd.settings.radius)
+            margin = st.collision_margin + st.collision_margin_rate * t  # (H,)
+            reach_m = contact + margin[:, None] + np.broadcast_to(extra, (len(peds),))[None, :]
+            hit = (d < reach_m[None]).any(-1)  # (N,H)
             ps = np.clip(st.personal_space - d, 0.0, None) / st.personal_space
-            per_step = st.w_collision * hit.any(-1) + st.w_personal * (ps**2).sum(-1)  # (N,H)
+            per_step = st.w_collision * hit + w_personal * (ps**2).sum(-1)  # (N,H)
             ped_cost = (per_step * disc).sum(1)
+            ped_cost += st.w_hard * (hit & (t <= st.hard_horizon_s + 1e-9)[None, :]).any(1)
         # progress and heading on the geodesic field
-        g_now = float(self._geo_at(pose[:2]))
         g_end = self._geo_at(xy[:, -1])  # (N,)
-        progress = st.w_progress * (g_end - g_now)
+        progress = w_progress * (g_end - g_now)
         head_err = np.angle(np.exp(1j * (pts[:, -1, 2] - self._sample_angle(xy[:, -1]))))
         heading = st.w_heading * (1.0 - np.cos(head_err)) * (g_end > 0.5)
         # smoothness: turning, switching and changing the previous decision

@@ -23,6 +23,10 @@ ENCOUNTERS: tuple[str, ...] = PATTERNS[:4]
 WAYPOINT_SPACING = 0.5
 
 
+class _Unreachable(ValueError):
+    """Two patrol points lie in different walkable components."""
+
+
 @dataclass(frozen=True, eq=False)
 class PatrolSpec:
     waypoints: np.ndarray  # (M, 2) world x, y; the pedestrian starts at waypoints[0]
@@ -82,7 +86,11 @@ class PatrolBuilder:
         return self._pick((d >= dmin) & (d <= dmax))
 
     def _path(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
-        return self.scene.walker_path(a, b, self.s.ped_radius + 0.05)
+        """Walkable path a → b; raises `_Unreachable` when b lies in another free component."""
+        try:
+            return self.scene.walker_path(a, b, self.s.ped_radius + 0.05)
+        except ValueError as exc:  # e.g. a region a walker cannot squeeze out of
+            raise _Unreachable(str(exc)) from None
 
     def _extend(self, wps: np.ndarray) -> np.ndarray:
         target = float(self.rng.uniform(10.0, 18.0))
@@ -96,7 +104,10 @@ class PatrolBuilder:
                 f = self._far_from(wps[-1], 3.0, 40.0)
             if f is None:
                 break
-            wps = _join(wps, self._path(wps[-1], f))
+            try:
+                wps = _join(wps, self._path(wps[-1], f))
+            except _Unreachable:
+                continue
         return wps
 
     def _speed(self, lo: float, hi: float) -> float:
@@ -191,10 +202,13 @@ class PatrolBuilder:
             speed = self._speed(0.7, 1.2)
         else:
             speed = self._speed(0.8, 1.1)
-        if pattern in ("intersection", "corner"):
-            wps = getattr(self, pattern)(speed)
-        else:
-            wps = getattr(self, pattern)()
+        try:
+            if pattern in ("intersection", "corner"):
+                wps = getattr(self, pattern)(speed)
+            else:
+                wps = getattr(self, pattern)()
+        except _Unreachable:
+            return None
         if wps is None or polyline_length(wps) < 2.0:
             return None
         # an encounter may slip at most 2 m along its route, or it would miss the robot

@@ -5,7 +5,10 @@ that do not see each other are joined by the scene's shortest path, so the prefe
 toward a carrot on the route, turned by a small, slowly varying, seeded heading noise — never
 points into a wall. Walls and objects are RVO2 obstacles (`scene.obstacles`), and the robot is an
 agent the pedestrians see: its position and velocity are overwritten each step from the robot's
-actual motion, so pedestrians react to it but ORCA never moves it. As a safety net against
+actual motion, so pedestrians react to it but ORCA never moves it — except the "distracted" ones
+(each with probability `distracted_share`, drawn from the episode seed): they are stepped in a second RVO2
+simulator without the robot agent, so they avoid walls and each other but walk into the robot
+(a phone in hand). As a safety net against
 numerical corner cases, a pedestrian whose step would bring its centre closer than
 `min_wall_clearance` to occupied space (ESDF) is held where it was for that step.
 """
@@ -41,6 +44,7 @@ class CrowdSettings:
     min_wall_clearance: float = 0.15  # m, ESDF safety net for pedestrian centres
     see_robot: bool = True
     robot_radius_seen: float = 0.25  # radius of the robot agent in the pedestrians' ORCA
+    distracted_share: float = 0.0  # share of pedestrians that do not see the robot
 
 
 def _segment_clear(esdf: EsdfLookup, a: np.ndarray, b: np.ndarray, clearance: float) -> bool:
@@ -91,20 +95,7 @@ class Crowd:
         st = self.settings = settings
         self.esdf = EsdfLookup.from_scene(scene)
         self._rng = np.random.default_rng([int(seed), 0x9ED])
-        self._sim = pyrvo.RVOSimulator(
-            float(dt),
-            st.neighbor_dist,
-            st.max_neighbors,
-            st.time_horizon,
-            st.time_horizon_obst,
-            st.radius,
-            1.0,
-        )
-        for poly in scene.obstacles:
-            pts = [(float(x), float(y)) for x, y in np.asarray(poly, dtype=np.float64)]
-            if len(pts) >= 2:
-                self._sim.add_obstacle(pts)
-        self._sim.process_obstacles()
+        self._sim = self._new_sim(scene, dt)
         self.routes: list[np.ndarray] = []
         self.speeds = np.array([float(p.speed) for p in patrols], dtype=np.float64)  # (P,)
         for p, speed in zip(patrols, self.speeds, strict=True):
@@ -122,11 +113,29 @@ class Crowd:
             )
             self.routes.append(route)
         self.n = len(self.routes)
+        # who does not see the robot: its own stream, so the share leaves the other draws alone
+        draw = np.random.default_rng([int(seed), 0xD15]).random(self.n)  # (P,) one per walker
+        self.distracted = (draw < st.distracted_share) & st.see_robot  # (P,)
+        self._blind: Any = None  # the crowd without the robot, for the distracted ones
+        if self.distracted.any():
+            self._blind = self._new_sim(scene, dt)
+            for i in range(self.n):
+                self._blind.add_agent(
+                    self._sim.get_agent_position(i).to_tuple(),
+                    st.neighbor_dist,
+                    st.max_neighbors,
+                    st.time_horizon,
+                    st.time_horizon_obst,
+                    st.radius,
+                    float(self.speeds[i]) * st.max_speed_factor,
+                    (0.0, 0.0),
+                )
         self._target = np.ones(self.n, dtype=np.int64)  # index of the carrot on each route
         self._dir = np.ones(self.n, dtype=np.int64)  # +1 forward along the route, -1 back
         self._noise = self._rng.normal(0.0, st.heading_noise_rad, self.n)  # (P,)
         self.positions = np.array([r[0] for r in self.routes], dtype=np.float64).reshape(-1, 2)
         self.velocities = np.zeros((self.n, 2))
+        self.preferred = np.zeros((self.n, 2))  # (P,2) last preferred velocity (intent)
         self._robot_id = -1
         if st.see_robot:
             self._robot_id = self._sim.add_agent(
@@ -139,6 +148,24 @@ class Crowd:
                 2.0,
                 (0.0, 0.0),
             )
+
+    def _new_sim(self, scene: Any, dt: float) -> Any:
+        st = self.settings
+        sim = pyrvo.RVOSimulator(
+            float(dt),
+            st.neighbor_dist,
+            st.max_neighbors,
+            st.time_horizon,
+            st.time_horizon_obst,
+            st.radius,
+            1.0,
+        )
+        for poly in scene.obstacles:
+            pts = [(float(x), float(y)) for x, y in np.asarray(poly, dtype=np.float64)]
+            if len(pts) >= 2:
+                sim.add_obstacle(pts)
+        sim.process_obstacles()
+        return sim
 
     def states(self) -> np.ndarray:
         """(P,4) x, y, vx, vy."""
@@ -172,6 +199,8 @@ class Crowd:
         st = self.settings
         if abs(self._sim.get_time_step() - dt) > 1e-12:
             self._sim.set_time_step(float(dt))
+            if self._blind is not None:
+                self._blind.set_time_step(float(dt))
         decay = math.exp(-dt / st.noise_tau_s)
         self._noise = self._noise * decay + self._rng.normal(
             0.0, st.heading_noise_rad * math.sqrt(1.0 - decay * decay), self.n
@@ -181,6 +210,7 @@ class Crowd:
         heading = np.arctan2(to[:, 1], to[:, 0]) + self._noise
         speed = np.minimum(self.speeds, dist / dt)
         pref = np.stack([np.cos(heading), np.sin(heading)], axis=1) * speed[:, None]  # (P,2)
+        self.preferred = pref
         sim = self._sim
         for i in range(self.n):
             sim.set_agent_pref_velocity(i, (float(pref[i, 0]), float(pref[i, 1])))
@@ -190,9 +220,22 @@ class Crowd:
             sim.set_agent_position(self._robot_id, rp)
             sim.set_agent_velocity(self._robot_id, rv)
             sim.set_agent_pref_velocity(self._robot_id, rv)
+        blind = self._blind
+        if blind is not None:  # same state, no robot
+            for i in range(self.n):
+                blind.set_agent_position(i, sim.get_agent_position(i).to_tuple())
+                blind.set_agent_velocity(i, sim.get_agent_velocity(i).to_tuple())
+                blind.set_agent_pref_velocity(i, (float(pref[i, 0]), float(pref[i, 1])))
+            blind.do_step()
         sim.do_step()
         new = np.array([sim.get_agent_position(i).to_tuple() for i in range(self.n)])  # (P,2)
         vel = np.array([sim.get_agent_velocity(i).to_tuple() for i in range(self.n)])
+        if blind is not None:
+            for i in np.flatnonzero(self.distracted):
+                new[i] = blind.get_agent_position(int(i)).to_tuple()
+                vel[i] = blind.get_agent_velocity(int(i)).to_tuple()
+                sim.set_agent_position(int(i), (float(new[i, 0]), float(new[i, 1])))
+                sim.set_agent_velocity(int(i), (float(vel[i, 0]), float(vel[i, 1])))
         clear_new = self.esdf(new)
         bad = (clear_new < st.min_wall_clearance) & (clear_new < self.esdf(self.positions))
         for i in np.flatnonzero(bad):

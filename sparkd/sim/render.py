@@ -117,9 +117,10 @@ class SceneRenderer:
             with np.errstate(invalid="ignore"):
                 tp = (-bh - np.sqrt(disc)) / a
             tp = np.where((disc >= 0) & (tp > 1e-4), tp, np.inf).astype(np.float32)
-            hx, hy = x + tp * dx - peds[:, 0], y + tp * dy - peds[:, 1]
-            with np.errstate(invalid="ignore"):
-                cosn = np.abs(hx * dx + hy * dy) / (np.float32(ped_radius) * norm)
+            # hit points only where a ray hits (inf · 0 for an axis-aligned ray would be NaN)
+            th = np.where(np.isfinite(tp), tp, np.float32(0.0))
+            hx, hy = x + th * dx - peds[:, 0], y + th * dy - peds[:, 1]
+            cosn = np.abs(hx * dx + hy * dy) / (np.float32(ped_radius) * norm)
             ps = np.where(np.isfinite(tp), 0.6 + 0.4 * cosn, 1.0).astype(np.float32)
             ph = np.float32(1.7)
             t = np.concatenate([t, tp], axis=1)

@@ -6,9 +6,12 @@ hand it robot-frame trajectories (`step`) or discrete VLN actions (`step_action`
 records every tick into an `EpisodeTrace` from which `sparkd.bench.metrics` computes the metrics.
 
 Termination: the controller calls `stop()` (or a "stop" action); or, with `auto_stop_radius` set
-(the oracles' stop rule), the robot comes within that distance of the goal; or the episode reaches
-`spec.max_steps` ticks. Collisions never end an episode — they are counted (DESIGN §6, Col).
-Success = at the end, the geodesic distance to the goal is within `spec.success_radius`.
+(the oracles' stop rule), the robot comes within that distance of the goal; or a robot–pedestrian
+contact (centre distance < r_robot + r_ped) ends the episode as a failure (end_reason "collision",
+Falcon's rule; `collision_ends_episode=False` lets it go on); or the episode reaches its time
+budget, `spec.max_steps` ticks (set from the geodesic by `SimSettings.episode_max_steps`).
+Success = at the end, the geodesic distance to the goal is within `spec.success_radius` and the
+episode did not end in a collision. Col (DESIGN §6) counts episodes with at least one contact.
 """
 
 from __future__ import annotations
@@ -95,12 +98,12 @@ class WorldSettings:
     crowd: CrowdSettings | None = None  # None: derived from `sim`
     auto_stop_radius: float | None = None  # oracles stop once this close to the goal (m)
     ped_speed_scale: float = 1.0  # multiplies every patrol's speed (calibration knob)
-    # Optional time budget tighter than spec.max_steps: factor · geodesic / v_max + extra (s).
-    time_limit_factor: float | None = 1.5
+    # Optional extra limit, tighter than spec.max_steps: factor · geodesic / v_max + extra (s).
+    # None (default): the episode's own budget `spec.max_steps` is the single source of truth.
+    time_limit_factor: float | None = None
     time_limit_extra_s: float = 5.0
-    # Falcon convention: a robot–pedestrian contact ends the episode as a failure (off by default:
-    # DESIGN §6 counts collisions in Col and lets the episode go on).
-    collision_ends_episode: bool = False
+    # Falcon convention: a robot–pedestrian contact ends the episode as a failure.
+    collision_ends_episode: bool = True
     robot_margin_seen: float = 0.05  # pedestrians keep this much extra room from the robot (m)
 
     def max_steps(self, spec: Any) -> int:
@@ -120,6 +123,7 @@ class WorldSettings:
             radius=self.sim.ped_radius,
             time_horizon=self.sim.ped_time_horizon,
             robot_radius_seen=self.sim.robot_radius + self.robot_margin_seen,
+            distracted_share=self.sim.ped_distracted_share,
         )
 
 

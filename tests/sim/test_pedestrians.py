@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -88,3 +90,22 @@ def test_same_seed_same_crowd_different_seed_different(episode) -> None:  # type
 
     assert np.array_equal(run(3), run(3))
     assert not np.allclose(run(3), run(4))
+
+
+def test_distracted_pedestrian_walks_into_a_standing_robot() -> None:
+    scene = make_scene("office", 2)
+    c = _open_spot(scene)
+    patrol = PatrolSpec(
+        np.stack([c + np.array([-2.0, 0.0]), c + np.array([2.0, 0.0])]), 1.0, "frontal"
+    )
+    st = CrowdSettings(robot_radius_seen=0.3, heading_noise_rad=0.0, distracted_share=1.0)
+    crowd = Crowd(scene, [patrol], st, seed=0, robot_xy=c)
+    assert crowd.distracted.tolist() == [True]
+    dmin = np.inf
+    for _ in range(100):
+        crowd.step(DT, c, np.zeros(2))
+        dmin = min(dmin, float(np.linalg.norm(crowd.positions[0] - c)))
+    assert dmin < 0.3  # it did not see the robot
+    again = Crowd(scene, [patrol] * 10, dataclasses.replace(st, distracted_share=0.5), 7, c)
+    same = Crowd(scene, [patrol] * 10, dataclasses.replace(st, distracted_share=0.5), 7, c)
+    assert 0 < again.distracted.sum() < 10 and (again.distracted == same.distracted).all()

@@ -110,3 +110,14 @@ def _visible(rgb: np.ndarray, color: tuple[int, int, int]) -> bool:
     scale = (px @ base) / (base @ base)
     ok = (scale > 0.55) & (scale < 1.05)
     return bool(np.any(ok & (np.abs(px - scale[:, None] * base).max(axis=1) < 4.0)))
+
+
+def test_axis_aligned_centre_ray_missing_a_pedestrian_is_finite() -> None:
+    # odd width: the centre ray is exactly along x at yaw 0, so dy == 0 on it; a ray that misses a
+    # pedestrian used to compute inf · 0 = NaN (a RuntimeWarning, an error under -W error)
+    scene = _scene([WALL])
+    for yaw in (0.0, math.pi / 2, math.pi, -math.pi / 2):
+        rgb, depth = render_rgbd(
+            scene, np.array([0.0, 0.0, yaw]), np.array([[1.0, 2.0]]), 0.3, 65, 33
+        )
+        assert np.isfinite(depth).all() and rgb.shape == (33, 65, 3)

@@ -118,3 +118,60 @@ def test_observation_shapes(episode) -> None:  # type: ignore[no-untyped-def]
     obs = World(spec, scene=scene).observe()
     assert obs.rgb.shape == (64, 64, 3) and obs.rgb.dtype == np.uint8
     assert obs.depth.shape == (64, 64) and obs.time == 0.0
+
+
+def _ambush(spec, scene):  # type: ignore[no-untyped-def]
+    """The episode moved to an open spot, with one walker heading straight for the start."""
+    from sparkd.sim.patrols import PatrolSpec
+
+    cells = scene.cell_to_world(np.argwhere(scene.esdf > 2.2))
+    c = cells[len(cells) // 2]
+    walker = PatrolSpec(
+        np.stack([c - np.array([2.0, 0.0]), c + np.array([2.0, 0.0])]), 1.0, "frontal"
+    )
+    return dataclasses.replace(
+        spec,
+        start=(float(c[0]), float(c[1]), 0.0),
+        goal=(float(c[0]), float(c[1]) + 1.5),
+        pedestrians=(walker,),
+    )
+
+
+def test_contact_ends_the_episode_as_a_collision_and_counts_in_col(episode) -> None:  # type: ignore[no-untyped-def]
+    from sparkd.bench.metrics import episode_metrics
+    from sparkd.sim.config import SimSettings
+
+    spec, scene = episode
+    ambush = _ambush(spec, scene)
+    blind = WorldSettings(sim=SimSettings(ped_distracted_share=1.0))
+    assert blind.collision_ends_episode  # Falcon's rule is the default
+    world = World(ambush, blind, scene=scene)
+    while not world.done:
+        world.step(None)  # the robot stands; the distracted walker runs into it
+    tr = world.trace()
+    assert tr.end_reason == "collision" and not tr.success
+    assert world.time < 4.0 and world.steps < ambush.max_steps
+    m = episode_metrics(tr)
+    assert m["Col"] == 100.0 and m["SR"] == 0.0
+    # the old convention, kept as an option: contacts are counted and the episode goes on
+    goes_on = World(ambush, dataclasses.replace(blind, collision_ends_episode=False), scene=scene)
+    for _ in range(100):
+        goes_on.step(None)
+    assert not goes_on.done and episode_metrics(goes_on.trace())["Col"] == 100.0
+    # a walker that sees the robot steps around it: no contact within the same time
+    seen = World(ambush, WorldSettings(sim=SimSettings(ped_distracted_share=0.0)), scene=scene)
+    for _ in range(100):
+        seen.step(None)
+    assert not seen.done and episode_metrics(seen.trace())["Col"] == 0.0
+
+
+def test_time_budget_comes_from_the_geodesic(episode) -> None:  # type: ignore[no-untyped-def]
+    from sparkd.sim.config import SimSettings
+
+    spec, scene = episode
+    s = SimSettings()
+    budget = max(20.0, 2.5 * spec.geodesic_m / s.robot_nominal_speed + 10.0)
+    assert spec.max_steps == math.ceil(round(budget / s.dt, 6))
+    assert s.episode_max_steps(0.5) == round(20.0 / s.dt)  # short episodes get the floor
+    assert s.episode_max_steps(1e3) == s.max_steps  # and none exceeds the cap
+    assert World(spec, WorldSettings(), scene=scene).max_steps == spec.max_steps
