@@ -11,8 +11,7 @@ from __future__ import annotations
 
 import json
 import logging
-import multiprocessing as mp
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -21,6 +20,7 @@ import numpy as np
 
 import sparkd
 from sparkd.bench.metrics import aggregate, bootstrap_ci, episode_metrics, paired_bootstrap_diff
+from sparkd.clock import WallClock
 from sparkd.sim.config import SimSettings
 from sparkd.sim.world import World, WorldSettings
 
@@ -38,6 +38,7 @@ class MethodSpec:
     auto_stop: bool = True  # stop once within `stop_radius` of the goal (the oracles' rule)
     privileged: bool = True  # uses the map / true pedestrian state (gray rows in the paper)
     tasks: tuple[str, ...] = ("pointnav", "vln")
+    learned: bool = False  # runs through the daemon's reasoner/planner processes (learned.py)
 
 
 def _oracle(name: str) -> Callable[[Any], Any]:
@@ -49,8 +50,23 @@ def _oracle(name: str) -> Callable[[Any], Any]:
     return make
 
 
+def _no_controller(world: Any) -> Any:
+    raise RuntimeError("learned methods run through sparkd.bench.learned, not a controller")
+
+
 METHODS: dict[str, MethodSpec] = {
-    n: MethodSpec(n, _oracle(n)) for n in ("pathfollower", "orca", "expert")
+    **{n: MethodSpec(n, _oracle(n)) for n in ("pathfollower", "orca", "expert")},
+    # s1 knows its point goal, so stopping there is its own (unprivileged) decision; the VLN
+    # methods get no goal coordinate: they end by the text "stop" (single) or the time budget.
+    **{
+        n: MethodSpec(
+            n, _no_controller, auto_stop=False, privileged=False, tasks=("vln",), learned=True
+        )
+        for n in ("stream", "wta", "meanpool", "single")
+    },
+    "s1": MethodSpec(
+        "s1", _no_controller, auto_stop=True, privileged=False, tasks=("pointnav",), learned=True
+    ),
 }
 
 
@@ -83,20 +99,37 @@ class BenchSettings:
     workers: int = 1
     planner_period_s: float = 0.1
     stop_radius: float = 0.5  # PointNav oracles' auto-stop distance (m)
+    latency: str = "profile:vila8b_rtx4090"  # the realistic mode's model; idealized is zero
+    executor: str = "local"
     world: WorldSettings = field(default_factory=WorldSettings)
 
     @property
     def sim(self) -> SimSettings:
         return self.world.sim
 
+    def latency_of(self, mode: str) -> str:
+        return "zero" if mode == "idealized" else self.latency
+
     def world_settings(self, method: MethodSpec) -> WorldSettings:
         return replace(self.world, auto_stop_radius=self.stop_radius if method.auto_stop else None)
 
 
 def run_episode(
-    spec: Any, method: MethodSpec, settings: BenchSettings, scene: Any = None
+    spec: Any,
+    method: MethodSpec,
+    settings: BenchSettings,
+    scene: Any = None,
+    mode: str = "idealized",
 ) -> dict[str, Any]:
-    """Run `method` on one episode (idealized: the world waits for every plan) → one result row."""
+    """Run `method` on one episode in `mode` → one result row.
+
+    Oracles run in-process and plan instantly (no modelled compute cost, so both modes are the
+    same run for them); learned methods run through the runtime's component processes.
+    """
+    if method.learned:
+        return _learned_row(spec, method, settings, scene, mode)
+    wall = WallClock()
+    w0 = wall.now()
     world = World(spec, settings.world_settings(method), scene=scene)
     controller = method.make(world)
     every = max(round(settings.planner_period_s / world.dt), 1)
@@ -105,38 +138,74 @@ def run_episode(
         if world.steps % every == 0:
             traj = controller.plan(world)
         world.step(traj)
-    trace = world.trace()
+    return _row(spec, method, settings, mode, world, world.trace(), wall.now() - w0)
+
+
+def _learned_row(
+    spec: Any, method: MethodSpec, settings: BenchSettings, scene: Any, mode: str
+) -> dict[str, Any]:
+    from sparkd.bench.learned import shared_worker
+
+    if scene is None:
+        from sparkd.sim.scenes import make_scene
+
+        scene = make_scene(spec.scene_kind, spec.scene_seed, settings.sim)
+    worker = shared_worker()
+    run_id = f"{spec.episode_id}/{method.name}/{mode}"
+    res = worker.run(
+        spec, method.name, settings.latency_of(mode), settings.world_settings(method), scene, run_id
+    )
+    row = _row(spec, method, settings, mode, None, res.trace, res.wall_s, steps=res.ticks)
+    row["plans"] = res.plans
+    return row
+
+
+def _row(
+    spec: Any,
+    method: MethodSpec,
+    settings: BenchSettings,
+    mode: str,
+    world: Any,
+    trace: Any,
+    wall_s: float,
+    steps: int | None = None,
+) -> dict[str, Any]:
+    n_steps = world.steps if world is not None else int(steps or 0)
     row: dict[str, Any] = {
         "episode_id": str(spec.episode_id),
         "seed": int(spec.seed),
         "task": settings.task,
         "split": settings.split,
         "method": method.name,
-        "mode": "idealized",
-        "latency": "zero",
+        "mode": mode,
+        "latency": settings.latency_of(mode),
         **episode_metrics(trace),
         "end_reason": trace.end_reason,
-        "steps": world.steps,
-        "sim_time_s": round(world.time, 4),
+        "steps": n_steps,
+        "sim_time_s": round(n_steps * trace.dt, 4),
+        "wall_s": round(wall_s, 3),
+        "updates": [[round(a, 6), round(b, 6)] for a, b in trace.updates],
         "geodesic_m": float(spec.geodesic_m),
         "path_length_m": round(trace.path_length, 4),
         "ped_contacts": trace.ped_contacts,
         "wall_contacts": trace.wall_contacts,
-        "pedestrians": int(world.crowd.n),
+        "pedestrians": int(trace.ped_xy.shape[1]) if trace.ped_xy.ndim == 3 else 0,
         "trace_hash": trace.hash(),
         "version": sparkd.__version__,
     }
     return {k: (None if isinstance(v, float) and np.isnan(v) else v) for k, v in row.items()}
 
 
-def _job(args: tuple[BenchSettings, int, tuple[str, ...]]) -> list[dict[str, Any]]:
-    settings, seed, methods = args
+def _job(args: tuple[BenchSettings, int, tuple[Any, ...]]) -> list[dict[str, Any]]:
+    """One episode seed: every (method, mode) to do on it (a bare method name = idealized)."""
+    settings, seed, todo = args
     from sparkd.sim.episodes import make_episode
     from sparkd.sim.scenes import make_scene
 
     spec = make_episode(settings.task, settings.split, seed, settings.sim)
     scene = make_scene(spec.scene_kind, spec.scene_seed, settings.sim)
-    return [run_episode(spec, get_method(m), settings, scene) for m in methods]
+    pairs = [(t, "idealized") if isinstance(t, str) else (t[0], t[1]) for t in todo]
+    return [run_episode(spec, get_method(m), settings, scene, mode) for m, mode in pairs]
 
 
 def read_results(path: Path) -> list[dict[str, Any]]:
@@ -163,15 +232,46 @@ def _seeds(settings: BenchSettings) -> list[int]:
     return list(range(first, first + settings.episodes))
 
 
-def run_bench(settings: BenchSettings, out: Path, progress: bool = True) -> dict[str, Any]:
-    """Run (or resume) the benchmark into `out`; returns the summary (also written)."""
+MODES = ("idealized", "realistic")
+
+
+def validate(settings: BenchSettings) -> None:
+    """Unknown methods, modes, task/method mismatches and bad latency specs fail early."""
+    from sparkd.clock import LatencyModel
+
     for m in settings.methods:
-        get_method(m)
+        spec = get_method(m)
+        if settings.task not in spec.tasks:
+            raise ValueError(f"method {m!r} cannot run task {settings.task!r} (only {spec.tasks})")
     for mode in settings.modes:
-        if mode != "idealized":
-            raise ValueError(
-                f"mode {mode!r} is not available for the oracle methods yet; use idealized"
-            )
+        if mode not in MODES:
+            import difflib
+
+            near = difflib.get_close_matches(mode, MODES, n=1)
+            hint = f"; did you mean {near[0]!r}?" if near else ""
+            raise ValueError(f"unknown mode {mode!r}{hint} (known: {list(MODES)})")
+    if "realistic" in settings.modes:
+        model = LatencyModel.from_spec(settings.latency)
+        if model.mode == "zero":
+            raise ValueError("the realistic mode needs 'measured' or 'profile:NAME', not 'zero'")
+
+
+def run_bench(
+    settings: BenchSettings,
+    out: Path,
+    progress: bool = True,
+    *,
+    suite: str | None = None,
+    date: str | None = None,
+    on_row: Callable[[dict[str, Any]], None] | None = None,
+) -> dict[str, Any]:
+    """Run (or resume) one task of the benchmark into `out`; returns its summary (also written).
+
+    Finished (episode, method, mode) rows in `out/results.jsonl` are not recomputed.
+    """
+    from sparkd.bench.executors import map_jobs
+
+    validate(settings)
     out.mkdir(parents=True, exist_ok=True)
     results = out / "results.jsonl"
     seeds = _seeds(settings)
@@ -182,28 +282,32 @@ def run_bench(settings: BenchSettings, out: Path, progress: bool = True) -> dict
     }
     jobs = []
     for seed in seeds:
-        todo = tuple(m for m in settings.methods if (seed, m, "idealized") not in done)
+        todo = tuple(
+            (m, mode)
+            for m in settings.methods
+            for mode in settings.modes
+            if (seed, m, mode) not in done
+        )
         if todo:
             jobs.append((settings, seed, todo))
     total = sum(len(j[2]) for j in jobs)
-    with results.open("a", encoding="utf-8") as f, _progress(total, progress) as bar:
-        for rows in _map(jobs, settings.workers):
-            for row in rows:
-                f.write(json.dumps(row) + "\n")
-                bar.update(1)
-            f.flush()
+    try:
+        with results.open("a", encoding="utf-8") as f, _progress(total, progress) as bar:
+            for rows in map_jobs(_job, jobs, workers=settings.workers, executor=settings.executor):
+                for row in rows:
+                    f.write(json.dumps(row) + "\n")
+                    bar.update(1)
+                    if on_row is not None:
+                        on_row(row)
+                f.flush()
+    finally:
+        from sparkd.bench.learned import close_shared_workers
+
+        close_shared_workers()  # the in-process worker's components (workers=1)
     summary = summarize(read_results(results), settings, seeds)
+    summary.update(suite=suite, date=date)
     (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n", encoding="utf-8")
     return summary
-
-
-def _map(jobs: Sequence[Any], workers: int) -> Iterator[list[dict[str, Any]]]:
-    if workers <= 1 or len(jobs) <= 1:
-        for j in jobs:
-            yield _job(j)
-        return
-    with mp.get_context("spawn").Pool(min(workers, len(jobs))) as pool:
-        yield from pool.imap_unordered(_job, jobs)
 
 
 class _NoBar:
@@ -244,7 +348,7 @@ def summarize(
                     "task": settings.task,
                     "method": m,
                     "mode": mode,
-                    "latency": "zero",
+                    "latency": settings.latency_of(mode),
                     "episodes": len(mine),
                     "split": settings.split,
                     "seeds": [min(seeds), max(seeds)] if seeds else [],
@@ -259,20 +363,22 @@ def summarize(
             )
     paired = []
     base = settings.methods[0]
-    for m in settings.methods[1:]:
-        a, b = by_method[(m, "idealized")], by_method[(base, "idealized")]
-        common = sorted(set(a) & set(b))
-        for k in ("SR", "SPL", "Col"):
-            d = paired_bootstrap_diff([a[s][k] for s in common], [b[s][k] for s in common])
-            paired.append(
-                {
-                    "a": m,
-                    "b": base,
-                    "metric": k,
-                    "episodes": len(common),
-                    **{x: _num(v) for x, v in d.items()},
-                }
-            )
+    for mode in settings.modes:
+        for m in settings.methods[1:]:
+            a, b = by_method[(m, mode)], by_method[(base, mode)]
+            common = sorted(set(a) & set(b))
+            for k in ("SR", "SPL", "Col"):
+                d = paired_bootstrap_diff([a[s][k] for s in common], [b[s][k] for s in common])
+                paired.append(
+                    {
+                        "a": m,
+                        "b": base,
+                        "mode": mode,
+                        "metric": k,
+                        "episodes": len(common),
+                        **{x: _num(v) for x, v in d.items()},
+                    }
+                )
     return {
         "version": sparkd.__version__,
         "schema": SCHEMA_VERSION,

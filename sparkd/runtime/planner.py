@@ -14,6 +14,7 @@ Under the sim clock an output is released only once the clock reaches its `avail
 from __future__ import annotations
 
 import logging
+import zlib
 from collections import deque
 from typing import Any
 
@@ -43,13 +44,22 @@ class SlotSource:
         self._buf: SlotBuffer | None = None
         self._next_attach = 0.0
         self._wall = WallClock()
+        # Sim clock: every received slot version is kept (the reasoner sends them a tick early)
+        # and the newest one available a full tick before `now` is used: slots come straight
+        # from the reasoner, ticks from the clock owner, so only that margin orders them
+        # (deterministic lockstep, at the price of ≤ one extra tick of guidance delay).
+        self._sim = comp.sim is not None
+        self._dt = float(comp.args.dt)
+        self._history: deque[BridgeSlots] = deque(maxlen=64)
         self._feed = comp.closing(
             Subscriber(
                 comp.session,
                 comp.keys.bridge_slots,
+                callback=self._history.append if self._sim else None,
                 latest=True,
                 counters=comp.counters,
                 msg_type=BridgeSlots,
+                direct=self._sim,
             )
         )
 
@@ -65,6 +75,12 @@ class SlotSource:
 
     def read(self, now: float) -> tuple[np.ndarray, int, int, float] | None:
         """(slots (N, d), cycle, k, stamp) of the newest version, or None."""
+        if self._sim:
+            ok = [m for m in list(self._history) if m.available < now - self._dt - 1e-9]
+            if not ok:
+                return None
+            m = max(ok, key=lambda x: (x.cycle, x.k))
+            return (np.asarray(m.slots), int(m.cycle), int(m.k), float(m.available))
         self._attach()
         best: tuple[np.ndarray, int, int, float] | None = None
         if self._buf is not None:
@@ -95,7 +111,11 @@ def _robot_frame(pose: np.ndarray, goal_xy: tuple[float, float]) -> np.ndarray:
 
 
 def main(comp: Component) -> None:
+    import torch
+
     from sparkd.models.planner import FlowPlanner, PointGoal, SlotGoal
+
+    torch.manual_seed(0)  # a model without a shipped checkpoint is the same random one everywhere
 
     pcfg: dict[str, Any] = dict(comp.cfg.get("planner", {}))
     period = float(pcfg.get("period_s", 0.1))
@@ -107,8 +127,15 @@ def main(comp: Component) -> None:
     assert comp.control is not None
     control = comp.control
 
-    obs_sub = comp.closing(
-        Subscriber(comp.session, comp.keys.obs, latest=True, counters=comp.counters, msg_type=Obs)
+    obs_sub = comp.closing(  # direct: stored before a later clock tick is handled
+        Subscriber(
+            comp.session,
+            comp.keys.obs,
+            latest=True,
+            counters=comp.counters,
+            msg_type=Obs,
+            direct=True,
+        )
     )
     slots = comp.closing(SlotSource(comp))
     pub = comp.publisher(comp.keys.plan_traj)
@@ -118,16 +145,23 @@ def main(comp: Component) -> None:
     latency = LatencyModel.from_spec("zero")
     next_plan = -1.0
     seed = 0
+    seed_episode: str | None = None
+    phase_episode: str | None = None
     for now in comp.ticks(period):
         while pending and pending[0].available <= now + 1e-9:
             pub.put(pending.popleft())
+        obs = obs_sub.latest()
+        if obs is not None and obs.episode_id != phase_episode:
+            # A new episode plans on its first observation and every period from there, so its
+            # plan times do not depend on the clock's history (benchmark workers run many).
+            phase_episode = obs.episode_id
+            next_plan = now
         if now + 1e-9 < next_plan:
             continue
         next_plan = now + period if next_plan < 0 else max(next_plan + period, now)
         ctl = control.latest
         if ctl.method == "single":
             continue  # reason-then-act: the simulator executes the VLM's text action
-        obs = obs_sub.latest()
         if obs is None or (ctl.active and obs.episode_id != ctl.episode_id):
             continue
         if ctl.latency != latency_spec:
@@ -151,6 +185,12 @@ def main(comp: Component) -> None:
                 fallback = True  # no (fresh) guidance: no-goal mode, flagged
                 if got is not None:
                     slot_age = max(0.0, now - got[3])
+        if ctl.episode_id != seed_episode:
+            # Noise seeds restart per episode, so an episode's plans do not depend on what this
+            # process planned before (benchmark workers reuse one planner for many episodes).
+            # A `#suffix` only tells repeated runs of one episode apart: same seeds.
+            seed_episode = ctl.episode_id
+            seed = zlib.crc32(ctl.episode_id.split("#")[0].encode()) & 0x7FFFFFFF
         t0 = wall.now()
         seed += 1
         try:

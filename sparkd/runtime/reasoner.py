@@ -12,8 +12,9 @@ needs no reasoner, which then idles.
 Clock. Under the wall clock everything is published as soon as it is computed. Under the sim
 clock the whole cycle is computed within one tick and each output is stamped
 `available = start + cost` (latency model: prefill, then per token the token and bridge costs);
-outputs are released at the first tick whose time reaches their stamp, so a W-t-A planner sees
-the new guidance only when the cycle has "really" ended.
+outputs are put on the bus one tick before their stamp is reached and consumers use them only
+once their clock passed it, so a W-t-A planner sees the new guidance only when the cycle has
+"really" ended, and no consumer races the reasoner within a tick.
 """
 
 from __future__ import annotations
@@ -49,11 +50,16 @@ class Out:
 
 class Reasoner:
     def __init__(self, comp: Component) -> None:
+        import torch
+
         from sparkd.models.bridge import LatentBridge
         from sparkd.models.vlm import VlmReasoner
 
         self.comp = comp
         rcfg: dict[str, Any] = dict(comp.cfg.get("reasoner", {}))
+        torch.manual_seed(
+            0
+        )  # a model without a shipped checkpoint is the same random one everywhere
         self.min_cycle = float(rcfg.get("min_cycle_s", 0.5))
         self.max_tokens = rcfg.get("max_tokens")
         self.vlm = VlmReasoner.load(rcfg.get("checkpoint"))
@@ -72,8 +78,8 @@ class Reasoner:
             log.warning("no shared-memory slot buffer (%s); zenoh only", e)
             self.buffer = None
         keys, c = comp.keys, comp.counters
-        self.obs = comp.closing(
-            Subscriber(comp.session, keys.obs, latest=True, counters=c, msg_type=Obs)
+        self.obs = comp.closing(  # direct: stored before a later clock tick is handled
+            Subscriber(comp.session, keys.obs, latest=True, counters=c, msg_type=Obs, direct=True)
         )
         self.instr = comp.closing(
             Subscriber(
@@ -85,6 +91,7 @@ class Reasoner:
         self.pub_slots = comp.publisher(keys.bridge_slots)
         self.frames: deque[np.ndarray] = deque(maxlen=N_FRAMES)
         self._last_obs_seq = -1
+        self._cycle_obs_seq = -1  # seq of the observation the last cycle started from
         self._episode = ""
         self.cycle = 0
         self.pending: deque[Out] = deque()
@@ -111,7 +118,11 @@ class Reasoner:
         return obs
 
     def release(self, now: float) -> None:
-        while self.pending and self.pending[0].available <= now + 1e-9:
+        # Sim clock: put an output on the bus one tick before it is due (consumers keep it
+        # until their clock reaches `available`), so it is there before that tick starts —
+        # never racing a consumer working on the same tick. Lockstep runs stay deterministic.
+        horizon = now + (self.comp.args.dt if self.comp.sim is not None else 0.0)
+        while self.pending and self.pending[0].available <= horizon + 1e-9:
             self._emit(self.pending.popleft())
 
     def _emit(self, out: Out) -> None:
@@ -140,6 +151,11 @@ class Reasoner:
             return
         if ctl.active and (instr.episode_id != ctl.episode_id or obs.episode_id != ctl.episode_id):
             return
+        if ctl.method == "single" and obs.seq == self._cycle_obs_seq:
+            # Reason-then-act: the next cycle reasons on the frame seen after the last action
+            # (a simulator publishes none while the action executes), not on the old one again.
+            return
+        self._cycle_obs_seq = obs.seq
         if ctl.latency != self._latency_spec:
             try:
                 self.latency = LatencyModel.from_spec(ctl.latency)

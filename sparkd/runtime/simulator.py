@@ -92,7 +92,7 @@ class Follower:
 
 def main(comp: Component) -> None:
     from sparkd.bench.metrics import episode_metrics
-    from sparkd.sim.world import ActionParseError, World, parse_action
+    from sparkd.sim.world import World
 
     req = json.loads(comp.args.extra.episode_json)
     spec = build_spec(req)
@@ -148,29 +148,13 @@ def main(comp: Component) -> None:
         # -- act ----------------------------------------------------------------------------
         if world.time <= t + 1e-9 and frame > 0 and not world.done:
             if method == "single":
-                if actions:
-                    try:
-                        world.step_action(parse_action(actions.popleft()))
-                    except ActionParseError as e:
-                        log.info("no action in reasoner output: %s", e)
-                        world.step(None, dt)
-                else:
-                    world.step(None, dt)  # idle while the VLM reasons
+                act_single(world, actions, dt)
             else:
-                _follow(world, follow, plans.latest(), now, dt)
+                follow_plan(world, follow, plans.latest(), now, dt)
         # -- observe ------------------------------------------------------------------------
         if frame == 0 or world.time <= t + dt + 1e-9:
             o = world.observe()
-            pub_obs.put(
-                Obs(
-                    stamp=now,
-                    episode_id=spec.episode_id,
-                    frame=frame,
-                    rgb=np.ascontiguousarray(o.rgb, np.uint8),
-                    depth=np.ascontiguousarray(np.clip(o.depth, 0.0, 60000.0), np.float16),
-                    pose=np.asarray(o.pose, np.float64),
-                )
-            )
+            pub_obs.put(obs_message(o, spec.episode_id, frame, now))
             follow.poses.append((now, np.asarray(o.pose, np.float64).copy()))
         peds = world.pedestrian_states()[:, :2]
         follow.peds.append((now, peds.copy()))
@@ -206,7 +190,39 @@ def _publish_final(
     log.info("episode %s ended: %s", spec.episode_id, final)
 
 
-def _follow(world: Any, f: Follower, plan: PlanTraj | None, now: float, dt: float) -> None:
+def obs_message(o: Any, episode_id: str, frame: int, stamp: float) -> Obs:
+    """The wire observation of a `World.observe()` result, stamped with clock time `stamp`."""
+    return Obs(
+        stamp=stamp,
+        episode_id=episode_id,
+        frame=frame,
+        rgb=np.ascontiguousarray(o.rgb, np.uint8),
+        depth=np.ascontiguousarray(np.clip(o.depth, 0.0, 60000.0), np.float16),
+        pose=np.asarray(o.pose, np.float64),
+    )
+
+
+def act_single(world: Any, actions: deque[str], dt: float) -> None:
+    """`single`: execute the next parsed text action (over as many ticks as it takes) or idle."""
+    from sparkd.sim.world import ActionParseError, parse_action
+
+    if actions:
+        try:
+            world.step_action(parse_action(actions.popleft()))
+            return
+        except ActionParseError as e:
+            log.info("no action in reasoner output: %s", e)
+    world.step(None, dt)  # idle while the VLM reasons
+
+
+def follow_plan(
+    world: Any, f: Follower, plan: PlanTraj | None, now: float, dt: float, *, record: bool = True
+) -> bool:
+    """Step the world along the newest plan available at `now` (or brake once it is stale).
+
+    Returns True when `plan` was new and applied. `record=False` leaves the staleness
+    bookkeeping (`world.record_update`) to the caller.
+    """
     if (
         plan is not None
         and plan.available <= now + 1e-9
@@ -214,14 +230,15 @@ def _follow(world: Any, f: Follower, plan: PlanTraj | None, now: float, dt: floa
     ):
         f.plan = plan
         f.traj = np.asarray(plan.traj, np.float64).copy()
-        if (plan.slot_cycle, plan.slot_k) != f.last_slot and plan.slot_k >= 0:
+        if record and (plan.slot_cycle, plan.slot_k) != f.last_slot and plan.slot_k >= 0:
             f.last_slot = (plan.slot_cycle, plan.slot_k)
             lat = max(0.0, plan.available - plan.obs_stamp) + max(0.0, plan.slot_age)
             world.record_update(lat, f.disp(world.pedestrian_states()[:, :2], now - lat))
         world.step(f.traj, dt, anchor=f.anchor(plan.obs_stamp))
-        return
+        return True
     fresh = f.plan is not None and now - f.plan.available <= f.ttl + 1e-9
     world.step(f.traj if fresh else None, dt)
+    return False
 
 
 def _args(p: argparse.ArgumentParser) -> None:

@@ -100,6 +100,20 @@ def test_ray_local_cluster_matches_local() -> None:
             ray_rows = [r for rows in map_jobs(fn, ojobs, workers=2, executor="ray") for r in rows]
             assert len(local_rows) == 2
             assert _by_seed(_strip_timing(ray_rows)) == _by_seed(_strip_timing(local_rows))
+
+        # A learned method: its reasoner/planner processes start inside the ray worker.
+        from sparkd.bench.learned import close_shared_workers
+        from sparkd.bench.runner import BenchSettings, _job
+
+        vln = BenchSettings(task="vln", methods=("stream",), modes=("realistic",), episodes=1)
+        ljobs = [(vln, 200_000, (("stream", "realistic"),))]
+        try:
+            local_l = [r for rows in map_jobs(_job, ljobs, workers=1) for r in rows]
+        finally:
+            close_shared_workers()
+        ray_l = [r for rows in map_jobs(_job, ljobs, workers=2, executor="ray") for r in rows]
+        assert len(local_l) == 1 and local_l[0]["plans"] > 0
+        assert _strip_timing(ray_l) == _strip_timing(local_l)
     finally:
         ray.shutdown()
     assert not ray.is_initialized()

@@ -1,0 +1,84 @@
+"""Learned methods through the daemon's reasoner/planner processes, end to end via `sparkd bench`.
+
+A small slice (1 VLN episode × stream/wta realistic, 1 PointNav episode × s1) in subprocesses;
+every artifact's schema is checked, and a second identical `profile:` run must give the same
+summary.json but for its date (lockstep determinism).
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+pytestmark = pytest.mark.slow
+
+CELL_KEYS = {
+    "task", "method", "mode", "latency", "episodes", "SR", "NE", "SPL", "PSC", "Col", "AvgD",
+    "lat_avg", "lat_max", "disp_avg", "disp_max", "ci95",
+}  # fmt: skip
+ROW_KEYS = {
+    "task", "method", "mode", "latency", "episode_id", "seed", "version", "SR", "NE", "SPL",
+    "PSC", "Col", "AvgD", "lat_avg", "lat_max", "disp_avg", "disp_max", "end_reason",
+    "trace_hash", "updates", "wall_s", "sim_time_s",
+}  # fmt: skip
+LATENCY = "profile:vila8b_rtx4090"
+
+
+def _bench(out: Path, *args: str) -> dict:  # type: ignore[type-arg]
+    cmd = [sys.executable, "-m", "sparkd", "bench", "--out", str(out), "--json", "--no-progress",
+           "--latency", LATENCY, "--episodes", "1", *args]  # fmt: skip
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=300, check=False)
+    assert p.returncode == 0, p.stderr[-3000:]
+    return dict(json.loads(p.stdout))
+
+
+def _check_rows(out: Path, cells: set[tuple[str, str, str]]) -> list[dict]:  # type: ignore[type-arg]
+    rows = [json.loads(x) for x in (out / "results.jsonl").read_text().splitlines()]
+    assert {(r["task"], r["method"], r["mode"]) for r in rows} == cells
+    for r in rows:
+        assert set(r) >= ROW_KEYS
+        assert r["latency"] == (LATENCY if r["mode"] == "realistic" else "zero")
+        assert r["sim_time_s"] > 0 and r["SR"] in (0.0, 100.0)
+        assert all(len(u) == 2 and u[0] >= 0 and u[1] >= 0 for u in r["updates"])
+    return rows
+
+
+def test_learned_methods_through_components(tmp_path: Path) -> None:
+    vln = tmp_path / "vln"
+    summary = _bench(vln, "--task", "vln", "--methods", "stream,wta", "--modes", "realistic")
+    rows = _check_rows(vln, {("vln", "stream", "realistic"), ("vln", "wta", "realistic")})
+    assert summary == json.loads((vln / "summary.json").read_text())
+    assert isinstance(summary["version"], str) and summary["date"]
+    for cell in summary["cells"]:
+        assert set(cell) >= CELL_KEYS and cell["episodes"] == 1
+        for k in ("SR", "SPL"):
+            lo, hi = cell["ci95"][k]
+            assert lo <= cell[k] <= hi
+    # Streaming hands over guidance after the first token; W-t-A only after the last one.
+    lat = {r["method"]: r["lat_avg"] for r in rows}
+    assert lat["stream"] > 0 and lat["wta"] >= 4 * lat["stream"]
+    report = (vln / "report.md").read_text()
+    for section in ("# sparkd benchmark report", "## VLN", "Realistic Dynamic Environment",
+                    "## Knowledge-transfer ablation", "## Runtime and staleness profile",
+                    "## Claims tested on this run"):  # fmt: skip
+        assert section in report
+    for png in ("radar.png", "staleness.png"):
+        assert (vln / png).stat().st_size > 1000
+
+    # Same slice again: identical summary but for the date (profile latency, lockstep clock).
+    again = _bench(tmp_path / "vln2", "--task", "vln", "--methods", "stream,wta",
+                   "--modes", "realistic")  # fmt: skip
+    assert {k: v for k, v in again.items() if k != "date"} == {
+        k: v for k, v in summary.items() if k != "date"
+    }
+
+    # PointNav: the flow planner with the point goal, no VLM, in both modes.
+    pn = tmp_path / "pn"
+    _bench(pn, "--task", "pointnav", "--methods", "s1", "--modes", "idealized,realistic")
+    pn_rows = _check_rows(pn, {("pointnav", "s1", "idealized"), ("pointnav", "s1", "realistic")})
+    ideal = next(r for r in pn_rows if r["mode"] == "idealized")
+    assert ideal["lat_max"] == 0.0  # the world is frozen while the planner computes
