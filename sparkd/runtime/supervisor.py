@@ -201,6 +201,10 @@ class Supervisor:
 
     async def _spawn(self, mp: ManagedProcess) -> asyncio.subprocess.Process:
         env = dict(os.environ)
+        # One intra-op thread per model process: the reasoner and planner each get a core, and
+        # torch's default pool oversubscribes small CPUs badly (≈40× slower plans on 2 cores).
+        env.setdefault("OMP_NUM_THREADS", "1")
+        env.setdefault("MKL_NUM_THREADS", "1")
         env.update(mp.spec.env)
         env["SPARKD_PARENT_PID"] = str(os.getpid())
         env["SPARKD_COMPONENT"] = mp.spec.name
