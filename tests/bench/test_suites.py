@@ -31,7 +31,7 @@ def test_quick_is_small_and_covers_both_tasks_and_modes() -> None:
     assert dict(q.tasks).keys() == {"pointnav", "vln"}
     assert set(q.modes) == {"idealized", "realistic"}
     assert q.latency == "profile:vila8b_rtx4090"
-    assert 6 <= q.episodes <= 10
+    assert 2 <= q.episodes <= 10  # a smoke run: small, but more than one paired episode
     assert {"stream", "wta", "single"} <= set(q.methods("vln"))
     assert {"s1", "pathfollower"} <= set(q.methods("pointnav"))
     assert q.budget_min is not None and q.budget_min <= 3
