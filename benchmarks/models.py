@@ -1,0 +1,105 @@
+"""Model performance: planner cycle, VLM prefill/decode, streaming overhead, bridge vs prefix.
+
+    python benchmarks/models.py [--json PATH] [--repeats N]
+
+Runs on ONE core (torch.set_num_threads(1)) with the shipped checkpoints (random init if none).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from collections.abc import Callable
+
+import numpy as np
+import torch
+
+
+def timeit(fn: Callable[[], object], repeats: int, warmup: int = 3) -> dict[str, float]:
+    for _ in range(warmup):
+        fn()
+    ts = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        fn()
+        ts.append(time.perf_counter() - t)
+    a = np.asarray(ts) * 1e3
+    return {
+        "p50_ms": float(np.percentile(a, 50)),
+        "p99_ms": float(np.percentile(a, 99)),
+        "mean_ms": float(a.mean()),
+    }
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--json", default=None, help="write the results here")
+    ap.add_argument("--repeats", type=int, default=50)
+    args = ap.parse_args()
+    torch.set_num_threads(1)
+
+    from sparkd.models.bridge import LatentBridge
+    from sparkd.models.planner import FlowPlanner, PointGoal, SlotGoal
+    from sparkd.models.vlm import VlmReasoner
+
+    rng = np.random.default_rng(0)
+    rgb = rng.integers(0, 255, (64, 64, 3), dtype=np.uint8)
+    depth = rng.uniform(0.2, 5.0, (64, 64)).astype(np.float32)
+    planner = FlowPlanner.load()
+    bridge = LatentBridge.load()
+    vlm = VlmReasoner.load()
+    slots = np.zeros(planner.slot_shape, np.float32)
+    res: dict[str, dict[str, float]] = {}
+    res["planner cycle point (Nc=16, J=5, critic)"] = timeit(
+        lambda: planner.plan(rgb, depth, PointGoal(np.array([3.0, 1.0])), n_candidates=16, steps=5),
+        args.repeats,
+    )
+    res["planner cycle slots (Nc=16, J=5, critic)"] = timeit(
+        lambda: planner.plan(rgb, depth, SlotGoal(slots), n_candidates=16, steps=5), args.repeats
+    )
+    frames = rng.integers(0, 255, (8, 64, 64, 3), dtype=np.uint8)
+    instr = "Walk towards the brown desk in the office area. Stop next to the desk."
+    k_gen = 24
+
+    def first_token() -> None:
+        next(iter(vlm.generate(frames, instr, max_tokens=1)))
+
+    res["vlm prefill (+1st token)"] = timeit(first_token, max(10, args.repeats // 3))
+
+    def decode(streaming: bool) -> Callable[[], None]:
+        def f() -> None:
+            vlm.streaming = streaming
+            for _ in vlm.generate(frames, instr, max_tokens=k_gen):
+                pass
+
+        return f
+
+    for on in (True, False):
+        r = timeit(decode(on), max(10, args.repeats // 3))
+        per_tok = (r["p50_ms"] - res["vlm prefill (+1st token)"]["p50_ms"]) / (k_gen - 1)
+        r["per_token_ms"] = per_tok
+        r["tokens_per_s"] = 1e3 / max(per_tok, 1e-6)
+        res[f"vlm decode {k_gen} tok, streaming {'on' if on else 'off'}"] = r
+    vlm.streaming = True
+    on = res[f"vlm decode {k_gen} tok, streaming on"]["tokens_per_s"]
+    off = res[f"vlm decode {k_gen} tok, streaming off"]["tokens_per_s"]
+    res["decode throughput on/off"] = {"ratio": on / off}
+    n_l, d = len(vlm.stream_layers), vlm.hidden_dim
+    for k in (1, 4, 8, 16, 32):
+        h = rng.normal(size=(k, n_l, d)).astype(np.float32)
+        res[f"bridge xattn k={k}"] = timeit(lambda h=h: bridge(h), args.repeats)
+    print(f"{'benchmark':48s} {'p50 ms':>9s} {'p99 ms':>9s}  extra")
+    for name, r in res.items():
+        extra = {k: round(v, 3) for k, v in r.items() if k not in ("p50_ms", "p99_ms", "mean_ms")}
+        p50 = f"{r['p50_ms']:9.3f}" if "p50_ms" in r else " " * 9
+        p99 = f"{r['p99_ms']:9.3f}" if "p99_ms" in r else " " * 9
+        print(f"{name:48s} {p50} {p99}  {extra if extra else ''}")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump({"threads": 1, "results": res}, f, indent=2)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,201 @@
+"""`sparkd train {data,planner,critic,vlm,bridge,all}`: reproduce the shipped checkpoints.
+
+Data comes only from the train split (`data`); checkpoints are written to `--out` (default: the
+shipped `sparkd/assets/`), with resumable training state next to them (`--resume`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import time
+from pathlib import Path
+from typing import Any
+
+log = logging.getLogger("sparkd.train")
+
+STAGES = ("data", "planner", "critic", "vlm", "bridge", "all")
+DEFAULT_STEPS = {
+    "planner": 600,
+    "critic": 1200,
+    "vlm": 2000,
+    "bridge": 1200,
+    "bridge_meanpool": 600,
+}
+DEFAULT_EPISODES = {"pointnav": 150, "vln": 250}
+
+
+def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
+    p = subparsers.add_parser("train", help="generate training data and train the models")
+    p.add_argument("stage", choices=STAGES)
+    p.add_argument("--seed", type=int, default=0, help="training and data seed")
+    p.add_argument("--steps", type=int, default=None, help="optimiser steps (default per model)")
+    p.add_argument("--out", default=None, help="checkpoint root (default: sparkd/assets)")
+    p.add_argument("--data-dir", default="data", help="where the .npz datasets live")
+    p.add_argument("--resume", action="store_true", help="resume from the saved training state")
+    p.add_argument("--workers", type=int, default=2, help="data generation processes")
+    p.add_argument("--episodes", type=int, default=None, help="train episodes per task (data)")
+    p.add_argument(
+        "--threads", type=int, default=1, help="torch threads (1: fastest on a shared 2-core box)"
+    )
+    p.add_argument("--json", action="store_true", help="print the training metadata as JSON")
+    p.set_defaults(func=run)
+
+
+def _steps(args: argparse.Namespace, name: str) -> int:
+    return int(args.steps) if args.steps is not None else DEFAULT_STEPS[name]
+
+
+def _data(args: argparse.Namespace) -> dict[str, Any]:
+    from tqdm import tqdm
+
+    from sparkd.train.data import DataSettings, generate
+
+    out: dict[str, Any] = {}
+    for task, n in DEFAULT_EPISODES.items():
+        n = args.episodes or n
+        with tqdm(total=n, desc=f"data[{task}]", dynamic_ncols=True) as bar:
+            out[task] = generate(
+                task,
+                "train",
+                n,
+                Path(args.data_dir) / f"train_{task}.npz",
+                workers=args.workers,
+                settings=DataSettings(seed=args.seed),
+                progress=bar.update,
+            )
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    import torch
+
+    from sparkd.models.checkpoint import ASSETS
+
+    torch.set_num_threads(args.threads)
+    root = Path(args.out) if args.out else ASSETS
+    ddir = Path(args.data_dir)
+    stages = ["data", "planner", "critic", "vlm", "bridge"] if args.stage == "all" else [args.stage]
+    report: dict[str, Any] = {}
+    t0 = time.time()
+    for stage in stages:
+        t = time.time()
+        report[stage] = _run_stage(stage, args, root, ddir)
+        log.info("stage %s done in %.0f s", stage, time.time() - t)
+    report["total_s"] = round(time.time() - t0, 1)
+    if args.json:
+        print(json.dumps(report, indent=2, default=str))
+    return 0
+
+
+def _run_stage(stage: str, args: argparse.Namespace, root: Path, ddir: Path) -> Any:
+    if stage == "data":
+        return _data(args)
+    from sparkd.train.data import load
+
+    pn_path, vln_path = ddir / "train_pointnav.npz", ddir / "train_vln.npz"
+    files = {"files": [str(pn_path), str(vln_path)], "split": "train", "data_seed": args.seed}
+    if stage == "planner":
+        from sparkd.train.planner import concat, train_planner
+
+        d = concat([load(pn_path)])
+        return train_planner(
+            d,
+            root / "planner",
+            steps=_steps(args, "planner"),
+            seed=args.seed,
+            resume=args.resume,
+            state_dir=ddir / "state",
+            progress=True,
+            data_meta=files,
+        )
+    if stage == "critic":
+        import numpy as np
+
+        from sparkd.train.critic import train_critic
+
+        pn, vln = load(pn_path), load(vln_path)
+        keys = ("rgb", "depth", "cand", "value")
+        d = {k: np.concatenate([pn[k], vln[k]]) for k in keys}
+        n = len(d["value"])
+        hold = max(1, n // 20)  # last 5 % (whole episodes of the VLN file) to check selection
+        train = {k: v[:-hold] for k, v in d.items()}
+        val = {k: v[-hold:] for k, v in d.items()}
+        return train_critic(
+            train,
+            root / "critic",
+            steps=_steps(args, "critic"),
+            seed=args.seed,
+            resume=args.resume,
+            state_dir=ddir / "state",
+            progress=True,
+            val=val,
+            data_meta=files,
+        )
+    if stage == "vlm":
+        from sparkd.train.vlm import train_vlm
+
+        vln = load(vln_path)
+        ep = vln["episode"]
+        cut = int(ep.max() * 0.95)  # hold out the last 5 % of train episodes for model selection
+        train = {k: v[ep < cut] for k, v in vln.items() if len(v) == len(ep)}
+        val = {k: v[ep >= cut] for k, v in vln.items() if len(v) == len(ep)}
+        return train_vlm(
+            train,
+            root / "vlm",
+            steps=_steps(args, "vlm"),
+            seed=args.seed,
+            resume=args.resume,
+            state_dir=ddir / "state",
+            progress=True,
+            val=val,
+            data_meta=files,
+        )
+    if stage == "bridge":
+        from sparkd.models.planner import FlowPlanner
+        from sparkd.models.vlm import VlmReasoner
+        from sparkd.train.bridge import train_bridge, vlm_hidden
+        from sparkd.train.planner import concat
+
+        vln = load(vln_path)
+        vln = {k: v for k, v in vln.items() if len(v) == len(vln["episode"])}
+        pn = concat([load(pn_path), vln])
+        reasoner = VlmReasoner.load(str(root / "vlm"))
+        _, hidden, lengths = vlm_hidden(reasoner, vln, progress=True)
+        planner = FlowPlanner.load(str(root / "planner")).net
+        out = {}
+        out["xattn"] = train_bridge(
+            planner,
+            vln,
+            hidden,
+            lengths,
+            pn,
+            root / "bridge",
+            kind="xattn",
+            planner_out=root / "planner",
+            steps=_steps(args, "bridge"),
+            seed=args.seed,
+            resume=args.resume,
+            state_dir=ddir / "state",
+            progress=True,
+            data_meta=files,
+        )
+        out["meanpool"] = train_bridge(
+            planner,
+            vln,
+            hidden,
+            lengths,
+            pn,
+            root / "bridge_meanpool",
+            kind="meanpool",
+            train_planner=False,
+            steps=_steps(args, "bridge_meanpool") if args.steps is None else args.steps,
+            seed=args.seed,
+            resume=args.resume,
+            state_dir=ddir / "state",
+            progress=True,
+            data_meta=files,
+        )
+        return out
+    raise ValueError(f"unknown stage {stage!r}")

@@ -1,0 +1,258 @@
+"""Expert planner S1: conditional rectified flow over robot-frame trajectories (SPARK-VLN §3.3).
+
+c_t = [z_obs; z_g]: z_obs are RGB-D spatial tokens from a small CNN (computed once per plan and
+cached, keys/values included, across the J Euler steps); z_g is a learned no-goal token, a point
+goal token W_g·g (g = robot-frame x, y plus distance/bearing features), or the N language slots
+R_t from the latent bridge, each plus a modality embedding. The vector field v_ψ(τ_s, s, c_t) is a
+small transformer over the H waypoint tokens (+ flow-time embedding) cross-attending to c_t.
+Training: eq. 16 on trajectories normalised by a fixed per-axis scale. Sampling: eq. 17 for N_c
+noise draws in one batch; the safety critic picks τ* (eq. 18).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+import torch
+from torch import nn
+
+from sparkd.models.checkpoint import (
+    config_from_dict,
+    load_weights,
+    read_config,
+    resolve,
+    save_checkpoint,
+    set_eval,
+)
+from sparkd.models.critic import SafetyCritic
+from sparkd.models.layers import Block, sinusoidal
+from sparkd.models.obs import ObsEncoder, goal_features, rgbd_tensor
+
+NONE, POINT, LANG = 0, 1, 2  # goal modalities m
+
+
+@dataclass(frozen=True)
+class PlannerConfig:
+    horizon: int = 12  # H waypoints at 0.25 s
+    d: int = 128  # planner width = slot dimension d
+    image_size: int = 64
+    enc_channels: tuple[int, ...] = (32, 64, 96, 128)
+    n_slots: int = 8  # N language slots
+    n_layers: int = 2
+    n_heads: int = 4
+    mlp_ratio: float = 2.0
+    goal_dim: int = 6  # goal_features() width
+    traj_scale: tuple[float, float, float] = (1.5, 1.5, 1.0)  # x, y (m), yaw (rad)
+
+
+@dataclass(frozen=True)
+class PointGoal:
+    xy: np.ndarray  # (2,) robot frame, m
+
+
+@dataclass(frozen=True)
+class SlotGoal:
+    slots: np.ndarray  # (N, d)
+
+
+Goal = PointGoal | SlotGoal | None
+
+
+@dataclass(frozen=True)
+class PlanResult:
+    traj: np.ndarray  # (H, 3) τ*
+    candidates: np.ndarray  # (Nc, H, 3)
+    scores: np.ndarray  # (Nc,)
+    index: int = 0  # which candidate is τ*
+
+
+class FlowPlannerNet(nn.Module):
+    def __init__(self, cfg: PlannerConfig) -> None:
+        super().__init__()
+        self.cfg = cfg
+        d = cfg.d
+        self.encoder = ObsEncoder(cfg.enc_channels, d, cfg.image_size)
+        self.none_token = nn.Parameter(torch.zeros(1, d))
+        self.w_g = nn.Linear(cfg.goal_dim, d)  # point goal projection W_g
+        self.modality = nn.Embedding(3, d)
+        self.ln_ctx = nn.LayerNorm(d)
+        self.traj_in = nn.Linear(3, d)
+        self.pos = nn.Parameter(torch.zeros(1, cfg.horizon, d))
+        self.time_mlp = nn.Sequential(nn.Linear(d, d), nn.GELU(), nn.Linear(d, d))
+        self.blocks = nn.ModuleList(
+            Block(d, cfg.n_heads, cfg.mlp_ratio, cross=True) for _ in range(cfg.n_layers)
+        )
+        self.ln_f = nn.LayerNorm(d)
+        self.traj_out = nn.Linear(d, 3)
+        nn.init.normal_(self.pos, std=0.02)
+        nn.init.normal_(self.none_token, std=0.02)
+        nn.init.zeros_(self.traj_out.weight)
+        nn.init.zeros_(self.traj_out.bias)
+        self.register_buffer("scale", torch.tensor(cfg.traj_scale, dtype=torch.float32))
+
+    # --- condition c_t ---------------------------------------------------------------------
+    def goal_tokens(
+        self,
+        modality: torch.Tensor,  # (B,) NONE | POINT | LANG
+        point: torch.Tensor | None = None,  # (B, goal_dim) goal_features
+        slots: torch.Tensor | None = None,  # (B, N, d)
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        """Goal tokens padded to N, and a key padding mask (True = ignore): (B,N,d), (B,N)."""
+        b, n, d = modality.shape[0], self.cfg.n_slots, self.cfg.d
+        single = self.none_token.expand(b, d)  # (B, d)
+        if point is not None:
+            single = torch.where((modality == POINT)[:, None], self.w_g(point), single)
+        tokens = torch.zeros(b, n, d, device=modality.device)
+        tokens[:, 0] = single
+        if slots is not None:
+            tokens = torch.where((modality == LANG)[:, None, None], slots, tokens)
+        tokens = tokens + self.modality(modality)[:, None]  # (B, N, d)
+        mask = torch.ones(b, n, dtype=torch.bool, device=modality.device)
+        mask[:, 0] = False
+        mask = mask & (modality != LANG)[:, None]
+        return tokens, mask
+
+    def context_kv(
+        self, z_obs: torch.Tensor, z_g: torch.Tensor
+    ) -> list[tuple[torch.Tensor, torch.Tensor]]:
+        """Per-block cross-attention keys/values of c_t = [z_obs; z_g] (cached across steps)."""
+        ctx = self.ln_ctx(torch.cat([z_obs, z_g], dim=1))  # (B, T_obs + T_g, d)
+        return [blk.xattn.project_kv(ctx) for blk in self.blocks]
+
+    # --- vector field v_ψ ------------------------------------------------------------------
+    def velocity(
+        self,
+        tau: torch.Tensor,  # (B, H, 3) normalised
+        s: torch.Tensor,  # (B,) flow time in [0, 1]
+        ctx_kv: list[tuple[torch.Tensor, torch.Tensor]],
+        ctx_mask: torch.Tensor | None = None,  # (B, T_ctx) True = ignore
+    ) -> torch.Tensor:
+        temb = self.time_mlp(sinusoidal(s, self.cfg.d))  # (B, d)
+        x = self.traj_in(tau) + self.pos + temb[:, None]  # (B, H, d)
+        for blk, kv in zip(self.blocks, ctx_kv, strict=True):
+            x = x + blk.attn(blk.ln1(x))
+            x = x + blk.xattn(blk.ln_x(x), kv=kv, key_padding_mask=ctx_mask)
+            x = x + blk.mlp(blk.ln2(x))
+        return self.traj_out(self.ln_f(x))  # (B, H, 3)
+
+    # --- training (eq. 16) -------------------------------------------------------------------
+    def loss(
+        self,
+        rgbd: torch.Tensor,  # (B, 4, S, S)
+        traj: torch.Tensor,  # (B, H, 3) metric expert trajectory τ_1
+        modality: torch.Tensor,  # (B,)
+        point: torch.Tensor | None = None,  # (B, goal_dim)
+        slots: torch.Tensor | None = None,  # (B, N, d)
+    ) -> torch.Tensor:
+        b = traj.shape[0]
+        z_g, mask_g = self.goal_tokens(modality, point, slots)
+        z_obs = self.encoder(rgbd)  # (B, T_obs, d)
+        mask = torch.cat(
+            [torch.zeros(b, z_obs.shape[1], dtype=torch.bool, device=traj.device), mask_g], dim=1
+        )
+        tau1 = traj / self.scale  # (B, H, 3)
+        tau0 = torch.randn_like(tau1)
+        s = torch.rand(b, device=traj.device)
+        tau_s = (1 - s[:, None, None]) * tau0 + s[:, None, None] * tau1
+        v = self.velocity(tau_s, s, self.context_kv(z_obs, z_g), mask)
+        return ((v - (tau1 - tau0)) ** 2).mean()
+
+    # --- sampling (eq. 17) -------------------------------------------------------------------
+    def sample(
+        self,
+        ctx_kv: list[tuple[torch.Tensor, torch.Tensor]],
+        n: int,
+        steps: int,
+        generator: torch.Generator | None = None,
+        noise_scale: float = 1.0,
+    ) -> torch.Tensor:
+        """N_c candidates from a shared (batch-1) cached context: (n, H, 3) metric.
+
+        noise_scale < 1 starts the Euler integration from a narrower prior (lower temperature:
+        fewer, more likely modes)."""
+        tau = noise_scale * torch.randn(n, self.cfg.horizon, 3, generator=generator)
+        for j in range(steps):
+            s = torch.full((n,), j / steps)
+            tau = tau + self.velocity(tau, s, ctx_kv) / steps
+        return tau * self.scale
+
+
+class FlowPlanner:
+    """Runtime wrapper (numpy in/out): flow candidates + critic selection."""
+
+    name = "planner"
+
+    def __init__(self, net: FlowPlannerNet, critic: SafetyCritic | None = None) -> None:
+        self.net = set_eval(net)
+        self.cfg = net.cfg
+        self.critic = critic
+        self.noise_scale = 1.0  # sampling temperature of the prior, see FlowPlannerNet.sample
+
+    @classmethod
+    def load(cls, path: str | None = None, critic_path: str | None = None) -> FlowPlanner:
+        """`path` = planner checkpoint folder (None = shipped); the critic likewise."""
+        ckpt = resolve(path, cls.name)
+        if ckpt is None:
+            net = FlowPlannerNet(PlannerConfig())
+        else:
+            net = FlowPlannerNet(config_from_dict(PlannerConfig, read_config(ckpt)))
+            load_weights(ckpt, net)
+        return cls(net, SafetyCritic.load(critic_path))
+
+    def save(self, path: str, train_meta: dict[str, object] | None = None) -> None:
+        save_checkpoint(path, self.net, self.cfg, train_meta=train_meta)
+
+    @property
+    def slot_shape(self) -> tuple[int, int]:
+        return (self.cfg.n_slots, self.cfg.d)
+
+    def _goal(self, goal: Goal) -> torch.Tensor:
+        net = self.net
+        if goal is None:
+            tok = net.none_token + net.modality.weight[NONE]  # (1, d)
+        elif isinstance(goal, PointGoal):
+            feat = goal_features(np.asarray(goal.xy, dtype=np.float32).reshape(1, 2))
+            tok = net.w_g(feat) + net.modality.weight[POINT]  # (1, d)
+        elif isinstance(goal, SlotGoal):
+            slots = torch.as_tensor(np.asarray(goal.slots, dtype=np.float32))
+            if slots.shape != self.slot_shape:
+                raise ValueError(f"slots shape {tuple(slots.shape)} != {self.slot_shape}")
+            tok = slots + net.modality.weight[LANG]  # (N, d)
+        else:
+            raise TypeError(f"unsupported goal {goal!r}")
+        return tok[None]  # (1, T_g, d)
+
+    @torch.inference_mode()
+    def plan(
+        self,
+        rgb: np.ndarray,
+        depth: np.ndarray,
+        goal: Goal,
+        *,
+        n_candidates: int = 16,
+        steps: int = 5,
+        seed: int = 0,
+        select: Literal["critic", "random"] = "critic",
+        noise_scale: float | None = None,
+    ) -> PlanResult:
+        """rgb uint8 (h,w,3), depth (h,w) m, goal -> τ* (H,3), candidates (Nc,H,3), scores (Nc,)."""
+        rgbd = rgbd_tensor(rgb, depth, self.cfg.image_size)  # (1, 4, S, S)
+        z_obs = self.net.encoder(rgbd)  # (1, T_obs, d), once per plan
+        ctx_kv = self.net.context_kv(z_obs, self._goal(goal))
+        gen = torch.Generator().manual_seed(int(seed))
+        scale = self.noise_scale if noise_scale is None else noise_scale
+        cands = self.net.sample(ctx_kv, n_candidates, steps, gen, scale)  # (Nc, H, 3)
+        if self.critic is not None:
+            scores = self.critic.score_tensor(rgbd, cands)  # (Nc,)
+        else:
+            scores = torch.zeros(n_candidates)
+        if select == "critic":
+            index = int(torch.argmax(scores))
+        elif select == "random":
+            index = int(torch.randint(n_candidates, (1,), generator=gen))
+        else:
+            raise ValueError(f"select must be 'critic' or 'random', got {select!r}")
+        c = cands.numpy().astype(np.float32)
+        return PlanResult(c[index].copy(), c, scores.numpy().astype(np.float32), index)

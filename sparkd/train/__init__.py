@@ -1,0 +1,1 @@
+"""Training: data generation with the World + Expert, and one loop per model."""

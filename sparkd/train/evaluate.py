@@ -1,0 +1,219 @@
+"""Closed-loop self-checks on the VAL split (never test): s1 PointNav, VLN stream, agreement.
+
+A light stand-in for the benchmark runner, so the training loop can select and report models:
+the world is frozen while models compute (idealized mode) except that, in VLN, the reasoner's
+tokens arrive over time at `token_s` per token after a `prefill_s` (profile-like) so the planner
+acts on growing prefixes exactly as `stream` does.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from sparkd.models.bridge import LatentBridge
+from sparkd.models.planner import FlowPlanner, PointGoal, SlotGoal
+from sparkd.models.vlm import VlmReasoner
+
+PLAN_EVERY = 2  # ticks (0.1 s)
+STOP_RADIUS = 0.6  # s1 stops this close to its point goal
+
+
+@dataclass
+class EpisodeResult:
+    success: bool
+    collision: bool
+    geodesic_end: float
+    ped_contacts: int
+
+
+def _result(world: Any) -> EpisodeResult:
+
+    tr = world.trace()
+    d = (
+        np.linalg.norm(tr.ped_xy - tr.robot_xy[:, None], axis=-1)
+        if tr.ped_xy.size
+        else np.zeros((1, 1))
+    )
+    col = bool((d < tr.robot_radius + tr.ped_radius).any())
+    return EpisodeResult(bool(tr.success), col, float(tr.geodesic_end), int(tr.ped_contacts))
+
+
+def run_pointnav(
+    spec: Any, planner: FlowPlanner | None, select: str = "critic", controller: str | None = None
+) -> EpisodeResult:
+    from sparkd.sim.controllers import make_controller
+    from sparkd.sim.robot import world_to_robot
+    from sparkd.sim.world import World
+
+    world = World(spec)
+    ctrl = make_controller(controller, world) if controller else None
+    tick = 0
+    traj = None
+    while not world.done:
+        if tick % PLAN_EVERY == 0:
+            if ctrl is not None:
+                traj = ctrl.plan(world)
+            else:
+                assert planner is not None
+                g = world_to_robot(world.pose, world.goal)
+                if float(np.linalg.norm(g)) < STOP_RADIUS:
+                    world.stop()
+                    break
+                obs = world.observe()
+                traj = planner.plan(obs.rgb, obs.depth, PointGoal(g), seed=tick, select=select).traj  # type: ignore[arg-type]
+        world.step(traj)
+        tick += 1
+    return _result(world)
+
+
+def run_vln(
+    spec: Any,
+    reasoner: VlmReasoner,
+    bridge: LatentBridge,
+    planner: FlowPlanner,
+    *,
+    cycle_s: float = 0.5,
+    prefill_s: float = 0.15,
+    token_s: float = 0.03,
+) -> tuple[EpisodeResult, float]:
+    """VLN `stream`; returns the result and the early-vs-full heading agreement of its cycles."""
+    from sparkd.sim.world import World
+
+    world = World(spec)
+    frames: list[np.ndarray] = []
+    hidden: list[np.ndarray] = []
+    slots: np.ndarray | None = None
+    cycle_t, t = -1e9, 0.0
+    agree: list[bool] = []
+    tick = 0
+    traj = None
+    while not world.done:
+        if t - cycle_t >= cycle_s - 1e-9:  # new reasoner cycle on the newest frames
+            obs = world.observe()
+            frames = ([*frames, obs.rgb])[-reasoner.cfg.n_frames :]
+            hidden = [s.hidden for s in reasoner.generate(np.stack(frames), spec.instruction)]
+            cycle_t = t
+            k_full = len(hidden)
+            early = bridge(np.stack(hidden[: max(1, k_full // 4)]))
+            full = bridge(np.stack(hidden))
+            a = planner.plan(obs.rgb, obs.depth, SlotGoal(early), seed=tick).traj
+            b = planner.plan(obs.rgb, obs.depth, SlotGoal(full), seed=tick).traj
+            agree.append(abs(_heading(a) - _heading(b)) < math.radians(30))
+        if tick % PLAN_EVERY == 0:
+            k = int((t - cycle_t - prefill_s) / token_s) + 1
+            if k >= 1:
+                slots = bridge(np.stack(hidden[: min(k, len(hidden))]))
+            if slots is not None:
+                obs = world.observe()
+                traj = planner.plan(obs.rgb, obs.depth, SlotGoal(slots), seed=tick).traj
+        world.step(traj)
+        tick += 1
+        t += world.dt
+    return _result(world), float(np.mean(agree)) if agree else float("nan")
+
+
+def direction_check(
+    specs: list[Any], reasoner: VlmReasoner, bridge: LatentBridge, planner: FlowPlanner
+) -> dict[str, float]:
+    """Same pose, two instructions naming visible-side targets in different directions: does τ*
+    head toward the instructed one (closer in bearing to it than to the other)?"""
+    from sparkd.sim.world import World
+
+    hits, total = 0, 0
+    for spec in specs:
+        world = World(spec)
+        pose = world.pose
+        objs = [(o, _bearing(pose, o.center)) for o in world.scene.objects]
+        left = [x for x in objs if math.radians(30) < x[1] < math.radians(100)]
+        right = [x for x in objs if -math.radians(100) < x[1] < -math.radians(30)]
+        if not left or not right:
+            continue
+        obs = world.observe()
+        frames = np.repeat(obs.rgb[None], reasoner.cfg.n_frames, 0)
+        for (obj, b_obj), (_, b_other) in ((left[0], right[0]), (right[0], left[0])):
+            text = f"Walk towards the {obj.label} in the {obj.room}. Stop next to the {obj.label}."
+            hidden = np.stack([s.hidden for s in reasoner.generate(frames, text)])
+            traj = planner.plan(obs.rgb, obs.depth, SlotGoal(bridge(hidden)), seed=0).traj
+            h = _heading(traj)
+            hits += abs(_wrap(h - b_obj)) < abs(_wrap(h - b_other))
+            total += 1
+    return {"pairs_x2": total, "toward_target_pct": 100.0 * hits / max(1, total)}
+
+
+def _wrap(a: float) -> float:
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+def _bearing(pose: np.ndarray, xy: np.ndarray) -> float:
+    return _wrap(math.atan2(float(xy[1] - pose[1]), float(xy[0] - pose[0])) - float(pose[2]))
+
+
+def _heading(traj: np.ndarray) -> float:
+    p = traj[min(7, len(traj) - 1), :2]
+    return math.atan2(float(p[1]), float(p[0]))
+
+
+def summarize(rows: list[EpisodeResult]) -> dict[str, float]:
+    return {
+        "episodes": len(rows),
+        "SR": 100.0 * float(np.mean([r.success for r in rows])),
+        "Col": 100.0 * float(np.mean([r.collision for r in rows])),
+        "NE": float(np.mean([r.geodesic_end for r in rows])),
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    """python -m sparkd.train.evaluate {pointnav,vln} [--episodes N] [--json PATH] (VAL split)."""
+    import argparse
+    import json
+    import logging
+
+    import torch
+
+    from sparkd.sim.episodes import make_episodes
+
+    ap = argparse.ArgumentParser(description="closed-loop self-check on the val split")
+    ap.add_argument("task", choices=("pointnav", "vln"))
+    ap.add_argument("--episodes", type=int, default=20)
+    ap.add_argument("--seed-offset", type=int, default=0)
+    ap.add_argument("--json", default=None)
+    args = ap.parse_args(argv)
+    logging.basicConfig(level=logging.INFO)
+    torch.set_num_threads(1)
+    specs = make_episodes(args.task, "val", args.episodes, seed_offset=args.seed_offset)
+    planner = FlowPlanner.load()
+    out: dict[str, Any] = {"split": "val", "task": args.task, "episodes": args.episodes}
+    if args.task == "pointnav":
+        for name, kw in {
+            "s1": {"select": "critic"},
+            "s1_random": {"select": "random"},
+            "pathfollower": {"controller": "pathfollower"},
+        }.items():
+            rows = [run_pointnav(s, planner, **kw) for s in specs]  # type: ignore[arg-type]
+            out[name] = summarize(rows)
+            logging.info("%s: %s", name, out[name])
+    else:
+        reasoner, bridge = VlmReasoner.load(), LatentBridge.load()
+        rows, agree = [], []
+        for s in specs:
+            r, a = run_vln(s, reasoner, bridge, planner)
+            rows.append(r)
+            agree.append(a)
+            logging.info("vln %s: %s agree=%.2f", s.episode_id, r, a)
+        out["stream"] = summarize(rows)
+        out["stream"]["early_vs_full_agree"] = 100.0 * float(np.nanmean(agree))
+        more = make_episodes("vln", "val", 3 * args.episodes, seed_offset=args.seed_offset)
+        out["direction"] = direction_check(more, reasoner, bridge, planner)
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(out, f, indent=2)
+    logging.info("%s", out)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,138 @@
+"""Embedded VLM training: answer the instruction with the privileged reasoning text.
+
+Samples are the VLN train rollouts of `sparkd.train.data` (8-frame histories 0.5 s apart).
+Teacher-forced cross-entropy on the answer tokens. Augmentation: mirror every frame and swap the
+words left <-> right in instruction and answer (directions stay true to the mirrored view).
+"""
+
+from __future__ import annotations
+
+import logging
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import torch
+
+from sparkd.models.reasoning import answer_vocabulary
+from sparkd.models.tokenizer import WordTokenizer
+from sparkd.models.vlm import TinyVlm, VlmConfig, VlmReasoner
+from sparkd.train.common import fit, metadata, setup
+from sparkd.train.data import history_index
+
+log = logging.getLogger(__name__)
+
+_SWAP = {"left": "right", "right": "left"}
+
+
+def mirror_text(text: str) -> str:
+    return " ".join(_SWAP.get(w, w) for w in text.split(" "))
+
+
+class VlmBatcher:
+    """Tokenised VLN samples; `batch(idx, flip)` -> frames (B,F,3,S,S), prompt (B,P), answer (B,A)."""
+
+    def __init__(self, data: dict[str, np.ndarray], tok: WordTokenizer, cfg: VlmConfig) -> None:
+        self.data, self.tok, self.cfg = data, tok, cfg
+        self.hist = history_index(data["episode"], cfg.n_frames)  # (S, F)
+        self.n = len(data["episode"])
+        self._enc: dict[tuple[int, bool], tuple[list[int], list[int]]] = {}
+
+    def _encode(self, i: int, flip: bool) -> tuple[list[int], list[int]]:
+        key = (i, flip)
+        if key not in self._enc:
+            ins, ans = str(self.data["instruction"][i]), str(self.data["answer"][i])
+            if flip:
+                ins, ans = mirror_text(ins.lower()), mirror_text(ans)
+            a = [*self.tok.encode(ans)[: self.cfg.max_answer], self.tok.eos_id]
+            a = a + [self.tok.pad_id] * (self.cfg.max_answer + 1 - len(a))
+            self._enc[key] = (self.tok.prompt(ins, self.cfg.max_instr_words), a)
+        return self._enc[key]
+
+    def frames(self, idx: np.ndarray, flip: np.ndarray) -> torch.Tensor:
+        f = torch.as_tensor(self.data["rgb"][self.hist[idx]])  # (B, F, h, w, 3) uint8
+        x = f.permute(0, 1, 4, 2, 3).float() / 255.0  # (B, F, 3, h, w)
+        fl = torch.as_tensor(flip)[:, None, None, None, None]
+        return torch.where(fl, x.flip(-1), x)
+
+    def batch(
+        self, idx: np.ndarray, flip: np.ndarray
+    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        enc = [self._encode(int(i), bool(f)) for i, f in zip(idx, flip, strict=True)]
+        prompt = torch.tensor([e[0] for e in enc])
+        answer = torch.tensor([e[1] for e in enc])
+        return self.frames(idx, flip), prompt, answer
+
+
+def build_tokenizer(instructions: np.ndarray, answers: np.ndarray) -> WordTokenizer:
+    texts = [
+        *answer_vocabulary(),
+        *map(str, np.unique(instructions)),
+        *map(str, np.unique(answers)),
+    ]
+    return WordTokenizer.build(texts)
+
+
+def answer_accuracy(r: VlmReasoner, b: VlmBatcher, idx: np.ndarray) -> dict[str, float]:
+    """Greedy answers vs labels on `idx`: exact match, first clause (heading), action clause."""
+    frames, prompt, answer = b.batch(idx, np.zeros(len(idx), bool))
+    toks, _ = r.model.greedy(frames, prompt, b.cfg.max_answer + 1, b.tok.eos_id, b.tok.pad_id)
+    exact = head = act = 0
+    for i in range(len(idx)):
+        pred = b.tok.decode(toks[i].tolist())
+        want = b.tok.decode(answer[i].tolist())
+        exact += pred == want
+        head += pred.split(" . ")[0] == want.split(" . ")[0]
+        act += pred.split(" . ")[-1] == want.split(" . ")[-1]
+    n = max(1, len(idx))
+    return {"exact": exact / n, "heading": head / n, "action": act / n}
+
+
+def train_vlm(
+    data: dict[str, np.ndarray],
+    out: Path,
+    *,
+    steps: int = 1500,
+    batch: int = 16,
+    lr: float = 1e-3,
+    seed: int = 0,
+    resume: bool = False,
+    state_dir: Path | None = None,
+    cfg: VlmConfig | None = None,
+    progress: bool = False,
+    val: dict[str, np.ndarray] | None = None,
+    data_meta: dict[str, Any] | None = None,
+) -> dict[str, Any]:
+    rng = setup(seed)
+    tok = build_tokenizer(data["instruction"], data["answer"])
+    cfg = cfg or VlmConfig()
+    cfg = VlmConfig(**{**cfg.__dict__, "vocab_size": len(tok)})
+    model = TinyVlm(cfg)
+    b = VlmBatcher(data, tok, cfg)
+
+    def loss(_s: int) -> torch.Tensor:
+        idx = rng.integers(b.n, size=batch)
+        frames, prompt, answer = b.batch(idx, rng.random(batch) < 0.5)
+        return model.answer_loss(frames, prompt, answer, tok.pad_id)
+
+    stats = fit(
+        {"vlm": model},
+        loss,
+        steps=steps,
+        lr=lr,
+        state_path=(state_dir or out.parent) / f"{out.name}.state.safetensors",
+        resume=resume,
+        progress=progress,
+        desc="vlm",
+    )
+    r = VlmReasoner(model, tok)
+    if val is not None:
+        vb = VlmBatcher(val, tok, cfg)
+        stats["val"] = answer_accuracy(r, vb, np.arange(min(200, vb.n)))
+    stats["train_acc"] = answer_accuracy(r, b, rng.integers(b.n, size=200))
+    meta = metadata(
+        model="vlm", seed=seed, batch=batch, lr=lr, samples=b.n, data=data_meta, **stats
+    )
+    r.save(str(out), train_meta=meta)
+    log.info("vlm saved to %s: %s", out, stats)
+    return meta

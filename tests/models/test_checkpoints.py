@@ -1,0 +1,63 @@
+"""Shipped checkpoints (sparkd/assets) load by default and run end to end."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from sparkd.models.checkpoint import ASSETS
+
+ALL = ("planner", "critic", "vlm", "bridge", "bridge_meanpool")
+
+
+def shipped(name: str) -> bool:
+    return (ASSETS / name / "model.safetensors").exists()
+
+
+def test_assets_within_budget_and_documented() -> None:
+    total = 0
+    for name in ALL:
+        if not shipped(name):
+            continue
+        d = ASSETS / name
+        total += sum(f.stat().st_size for f in d.iterdir() if f.suffix in (".safetensors", ".json"))
+        json.loads((d / "config.json").read_text())
+        meta = json.loads((d / "train.json").read_text())
+        assert meta, f"{name} has empty training metadata"
+        assert not list(d.glob("*.state.safetensors")), "training state must not ship"
+    assert total <= 25 * 2**20
+
+
+@pytest.mark.skipif(not shipped("planner"), reason="no shipped planner checkpoint")
+def test_shipped_planner_runs() -> None:
+    from sparkd.models.planner import FlowPlanner, PointGoal
+
+    p = FlowPlanner.load()
+    rng = np.random.default_rng(0)
+    rgb = rng.integers(0, 255, (64, 64, 3), dtype=np.uint8)
+    depth = np.full((64, 64), 4.0, np.float32)
+    res = p.plan(rgb, depth, PointGoal(np.array([4.0, 0.0])))
+    assert res.candidates.shape == (16, 12, 3)
+    assert res.traj[-1, 0] > 0.3  # an open view and a goal ahead: it moves forward
+
+
+@pytest.mark.skipif(
+    not all(shipped(n) for n in ("vlm", "bridge", "planner")), reason="no VLN stack"
+)
+def test_shipped_vln_stack_runs() -> None:
+    from sparkd.models.bridge import LatentBridge
+    from sparkd.models.planner import FlowPlanner, SlotGoal
+    from sparkd.models.vlm import VlmReasoner
+
+    r, b, p = VlmReasoner.load(), LatentBridge.load(), FlowPlanner.load()
+    frames = np.random.default_rng(0).integers(0, 255, (8, 64, 64, 3), dtype=np.uint8)
+    steps = list(r.generate(frames, "Walk towards the brown desk in the office area.", 40))
+    assert steps[-1].final and len(steps) >= 8
+    hidden = np.stack([s.hidden for s in steps])
+    assert hidden.shape[1:] == (len(r.stream_layers), r.hidden_dim)
+    slots = b(hidden)
+    assert slots.shape == p.slot_shape
+    res = p.plan(frames[-1], np.full((64, 64), 3.0, np.float32), SlotGoal(slots))
+    assert np.isfinite(res.traj).all()

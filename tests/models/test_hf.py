@@ -1,0 +1,158 @@
+"""The transformers backend on tiny randomly initialised real architectures, built offline."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+tf = pytest.importorskip("transformers")
+tokenizers = pytest.importorskip("tokenizers")
+
+from sparkd.models.hf import HfReasoner, decoder_layers, default_stream_layers  # noqa: E402
+
+WORDS = (
+    "walk to the desk chair left right ahead stop turn move forward cm degrees . , a b c d e f g"
+)
+
+
+def tiny_tokenizer(extra: tuple[str, ...] = ()) -> tf.PreTrainedTokenizerFast:
+    from tokenizers import Tokenizer
+    from tokenizers.models import WordLevel
+    from tokenizers.pre_tokenizers import Whitespace
+
+    specials = ["<pad>", "<unk>", "<s>", "</s>", *extra]
+    vocab = {w: i for i, w in enumerate([*specials, *WORDS.split()])}
+    tok = Tokenizer(WordLevel(vocab, unk_token="<unk>"))
+    tok.pre_tokenizer = Whitespace()
+    return tf.PreTrainedTokenizerFast(
+        tokenizer_object=tok,
+        unk_token="<unk>",
+        pad_token="<pad>",
+        bos_token="<s>",
+        eos_token="</s>",
+        extra_special_tokens={"image_token": extra[0]} if extra else {},
+    )
+
+
+def text_cfg(cls: type, vocab: int) -> object:
+    return cls(
+        vocab_size=vocab,
+        hidden_size=32,
+        intermediate_size=64,
+        num_hidden_layers=4,
+        num_attention_heads=4,
+        num_key_value_heads=2,
+        max_position_embeddings=256,
+        eos_token_id=3,
+        bos_token_id=2,
+        pad_token_id=0,
+    )
+
+
+def save_causal(tmp_path: Path, name: str) -> Path:
+    torch.manual_seed(0)
+    tok = tiny_tokenizer()
+    cfg_cls, model_cls = {
+        "llama": (tf.LlamaConfig, tf.LlamaForCausalLM),
+        "qwen2": (tf.Qwen2Config, tf.Qwen2ForCausalLM),
+    }[name]
+    model = model_cls(text_cfg(cfg_cls, len(tok)))
+    out = tmp_path / name
+    model.save_pretrained(out)
+    tok.save_pretrained(out)
+    return out
+
+
+def save_llava(tmp_path: Path) -> Path:
+    torch.manual_seed(0)
+    tok = tiny_tokenizer(("<image>",))
+    image_id = tok.convert_tokens_to_ids("<image>")
+    vision = tf.CLIPVisionConfig(
+        hidden_size=32,
+        intermediate_size=64,
+        num_hidden_layers=2,
+        num_attention_heads=4,
+        image_size=32,
+        patch_size=8,
+        projection_dim=32,
+    )
+    cfg = tf.LlavaConfig(
+        vision_config=vision,
+        text_config=text_cfg(tf.LlamaConfig, len(tok)),
+        image_token_id=image_id,
+        vision_feature_layer=-1,
+        vision_feature_select_strategy="default",
+    )
+    model = tf.LlavaForConditionalGeneration(cfg)
+    proc = tf.LlavaProcessor(
+        image_processor=getattr(tf, "CLIPImageProcessorPil", tf.CLIPImageProcessor)(
+            size={"shortest_edge": 32}, crop_size={"height": 32, "width": 32}
+        ),
+        tokenizer=tok,
+        patch_size=8,
+        vision_feature_select_strategy="default",
+        image_token="<image>",
+        num_additional_image_tokens=1,  # CLIP's CLS token, dropped by the "default" strategy
+    )
+    out = tmp_path / "llava"
+    model.save_pretrained(out)
+    proc.save_pretrained(out)
+    return out
+
+
+def reference_greedy(r: HfReasoner, frames: np.ndarray | None, text: str, n: int) -> list[int]:
+    inputs = r._inputs(frames, text)
+    with torch.inference_mode():
+        out = r.model.generate(**inputs, max_new_tokens=n, do_sample=False, min_new_tokens=n)
+    return out[0, inputs["input_ids"].shape[1] :].tolist()
+
+
+@pytest.mark.parametrize("arch", ["llama", "qwen2"])
+def test_causal_lm_streams_tokens_with_hidden(tmp_path: Path, arch: str) -> None:
+    r = HfReasoner.load(save_causal(tmp_path, arch))
+    assert len(decoder_layers(r.model)) == 4
+    assert r.stream_layers == default_stream_layers(4) == (2,)
+    steps = list(r.generate(None, "walk to the desk", max_tokens=6))
+    assert [s.k for s in steps] == list(range(1, len(steps) + 1))
+    assert steps[-1].final and not any(s.final for s in steps[:-1])
+    for s in steps:
+        assert s.hidden.shape == (1, 32) and s.hidden.dtype == np.float32
+    # token-by-token decoding with the cache reproduces transformers' own greedy generate
+    ref = reference_greedy(r, None, "walk to the desk", len(steps))
+    ids = [s.token_id for s in steps]
+    assert ids == ref[: len(ids)]
+
+
+def test_causal_lm_hidden_matches_output_hidden_states(tmp_path: Path) -> None:
+    r = HfReasoner.load(save_causal(tmp_path, "llama"), stream_layers=(1, 2))
+    first = next(iter(r.generate(None, "walk to the desk", max_tokens=1)))
+    inputs = r._inputs(None, "walk to the desk")
+    with torch.inference_mode():
+        out = r.model(**inputs, output_hidden_states=True)
+    # hidden_states[i + 1] is the output of decoder layer i
+    want = torch.stack([out.hidden_states[i + 1][0, -1] for i in (1, 2)]).numpy()
+    np.testing.assert_allclose(first.hidden, want, rtol=1e-4, atol=1e-5)
+
+
+def test_streaming_off_yields_same_tokens_without_hidden(tmp_path: Path) -> None:
+    r = HfReasoner.load(save_causal(tmp_path, "qwen2"))
+    on = [s.token_id for s in r.generate(None, "turn left", max_tokens=5)]
+    r.streaming = False
+    steps = list(r.generate(None, "turn left", max_tokens=5))
+    assert [s.token_id for s in steps] == on
+    assert all(s.hidden.shape == (0, 32) for s in steps)
+
+
+def test_llava_vlm_streams_with_image(tmp_path: Path) -> None:
+    r = HfReasoner.load(save_llava(tmp_path))
+    frames = np.random.default_rng(0).integers(0, 255, (8, 64, 64, 3), dtype=np.uint8)
+    steps = list(r.generate(frames, "walk to the desk", max_tokens=5))
+    assert len(steps) >= 1 and all(s.hidden.shape == (1, 32) for s in steps)
+    ref = reference_greedy(r, frames, "walk to the desk", len(steps))
+    assert [s.token_id for s in steps] == ref[: len(steps)]
+    # the image matters: a different picture changes the stream-layer hidden states
+    other = next(iter(r.generate(255 - frames, "walk to the desk", max_tokens=1)))
+    assert not np.allclose(other.hidden, steps[0].hidden)

@@ -1,0 +1,136 @@
+"""Flow planner + critic: shapes, cached observation encoding, selection, learning."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from sparkd.models.critic import CriticConfig, SafetyCritic, SafetyCriticNet, safety_value
+from sparkd.models.obs import goal_features, rgbd_tensor
+from sparkd.models.planner import (
+    LANG,
+    NONE,
+    POINT,
+    FlowPlanner,
+    FlowPlannerNet,
+    PlannerConfig,
+    PointGoal,
+    SlotGoal,
+)
+
+TINY = PlannerConfig(d=32, enc_channels=(8, 8, 16, 16), n_layers=1, n_heads=2)
+TINY_CRITIC = CriticConfig(d=16, enc_channels=(8, 8, 8, 16), n_layers=1, n_heads=2)
+
+
+def obs(seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    rng = np.random.default_rng(seed)
+    return rng.integers(0, 255, (64, 64, 3), dtype=np.uint8), rng.uniform(0.1, 5, (64, 64))
+
+
+@pytest.fixture
+def planner() -> FlowPlanner:
+    torch.manual_seed(0)
+    return FlowPlanner(FlowPlannerNet(TINY), SafetyCritic(SafetyCriticNet(TINY_CRITIC)))
+
+
+@pytest.mark.parametrize(
+    "goal",
+    [None, PointGoal(np.array([3.0, -1.0])), SlotGoal(np.zeros((8, 32), np.float32))],
+    ids=["none", "point", "slots"],
+)
+def test_plan_returns_nc_candidates(planner: FlowPlanner, goal: object) -> None:
+    rgb, depth = obs()
+    res = planner.plan(rgb, depth, goal, n_candidates=7, steps=3, seed=1)  # type: ignore[arg-type]
+    assert res.candidates.shape == (7, 12, 3) and res.scores.shape == (7,)
+    assert res.traj.shape == (12, 3) and res.traj.dtype == np.float32
+    np.testing.assert_array_equal(res.traj, res.candidates[res.index])
+    assert np.isfinite(res.candidates).all()
+
+
+def test_critic_selection_is_argmax_and_random_differs(planner: FlowPlanner) -> None:
+    rgb, depth = obs()
+    res = planner.plan(rgb, depth, None, n_candidates=16, seed=3)
+    assert res.index == int(np.argmax(res.scores))
+    assert planner.critic is not None
+    again = planner.critic.score(rgb, depth, res.candidates)
+    np.testing.assert_allclose(again, res.scores, rtol=1e-5, atol=1e-6)
+    picks = {planner.plan(rgb, depth, None, seed=s, select="random").index for s in range(12)}
+    assert len(picks) > 1  # random selection really varies
+    with pytest.raises(ValueError, match="select"):
+        planner.plan(rgb, depth, None, select="best")  # type: ignore[arg-type]
+
+
+def test_plan_is_deterministic_per_seed(planner: FlowPlanner) -> None:
+    rgb, depth = obs()
+    a = planner.plan(rgb, depth, None, seed=5).candidates
+    b = planner.plan(rgb, depth, None, seed=5).candidates
+    c = planner.plan(rgb, depth, None, seed=6).candidates
+    np.testing.assert_array_equal(a, b)
+    assert not np.allclose(a, c)
+
+
+def test_observation_encoded_once_per_plan(planner: FlowPlanner) -> None:
+    calls = []
+    h = planner.net.encoder.register_forward_hook(lambda *_: calls.append(1))
+    rgb, depth = obs()
+    planner.plan(rgb, depth, PointGoal(np.array([2.0, 0.0])), steps=5)
+    h.remove()
+    assert len(calls) == 1
+
+
+def test_slot_goal_shape_is_checked(planner: FlowPlanner) -> None:
+    rgb, depth = obs()
+    with pytest.raises(ValueError, match="slots shape"):
+        planner.plan(rgb, depth, SlotGoal(np.zeros((4, 32), np.float32)))
+
+
+def test_goal_tokens_mask_by_modality() -> None:
+    net = FlowPlannerNet(TINY)
+    mod = torch.tensor([NONE, POINT, LANG])
+    tok, mask = net.goal_tokens(mod, goal_features(torch.ones(3, 2)), torch.randn(3, 8, 32))
+    assert tok.shape == (3, 8, 32)
+    assert mask.tolist()[0] == [False] + [True] * 7
+    assert mask.tolist()[1] == [False] + [True] * 7
+    assert mask.tolist()[2] == [False] * 8
+
+
+def test_flow_loss_falls_and_goal_steers_samples() -> None:
+    """Two point goals (left / right) map to two trajectory families; after a few steps the
+    sampled trajectories bend toward their goal."""
+    torch.manual_seed(0)
+    net = FlowPlannerNet(TINY)
+    rgb, depth = obs()
+    x = rgbd_tensor(np.repeat(rgb[None], 32, 0), np.repeat(depth[None], 32, 0))
+    side = torch.tensor([1.0, -1.0]).repeat(16)  # (32,)
+    t = torch.linspace(0.25, 3.0, 12)
+    traj = torch.stack(
+        [t.expand(32, -1), side[:, None] * 0.4 * t, side[:, None].expand(-1, 12) * 0.5], -1
+    )
+    goal = goal_features(torch.stack([torch.full((32,), 3.0), 2.0 * side], -1))
+    opt = torch.optim.Adam(net.parameters(), lr=3e-3)
+    losses = []
+    for _ in range(150):
+        loss = net.loss(x, traj, torch.full((32,), POINT), point=goal)
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+        losses.append(float(loss.detach()))
+    assert np.mean(losses[-10:]) < 0.5 * np.mean(losses[:10])
+    p = FlowPlanner(net, None)
+    left = p.plan(rgb, depth, PointGoal(np.array([3.0, 2.0])), seed=0).candidates
+    right = p.plan(rgb, depth, PointGoal(np.array([3.0, -2.0])), seed=0).candidates
+    assert left[:, -1, 1].mean() > 0.3 and right[:, -1, 1].mean() < -0.3
+
+
+def test_safety_value_prefers_clear_smooth_paths() -> None:
+    t = np.linspace(0.25, 3.0, 12)
+    straight = np.stack([t, 0 * t, 0 * t], -1)
+    b = np.stack([straight, straight])  # (2, H, 3)
+    esdf = np.full((2, 12), 2.0)
+    esdf[1, 6:] = 0.1  # second trajectory runs into a wall
+    v = safety_value(b, esdf, np.zeros((0, 4)), np.zeros(2))
+    assert v[0] > v[1]
+    ped = np.array([[1.5, 0.0, 0.0, 0.0]])  # pedestrian standing on the path
+    v2 = safety_value(b[:1], esdf[:1], ped, np.zeros(2))
+    assert v2[0] < v[0]

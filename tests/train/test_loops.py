@@ -1,0 +1,130 @@
+"""A few steps of every training loop on tiny synthetic data make the loss fall; resume works."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from sparkd.models.bridge import LatentBridge
+from sparkd.models.critic import CriticConfig, SafetyCritic
+from sparkd.models.planner import FlowPlanner, FlowPlannerNet, PlannerConfig
+from sparkd.models.vlm import VlmConfig, VlmReasoner
+from sparkd.train.bridge import train_bridge, vlm_hidden
+from sparkd.train.common import fit, load_state
+from sparkd.train.critic import train_critic
+from sparkd.train.planner import train_planner
+from sparkd.train.vlm import train_vlm
+
+TINY_P = PlannerConfig(d=16, enc_channels=(4, 8, 8, 16), n_layers=1, n_heads=2)
+TINY_C = CriticConfig(d=16, enc_channels=(4, 4, 8, 16), n_layers=1, n_heads=2)
+TINY_V = VlmConfig(
+    d_model=16,
+    n_layers=2,
+    n_heads=2,
+    vis_channels=(4, 4, 8, 16),
+    max_instr_words=6,
+    max_answer=10,
+    stream_layers=(1,),
+)
+
+
+def synthetic(n: int = 24, seed: int = 0) -> dict[str, np.ndarray]:
+    rng = np.random.default_rng(seed)
+    t = np.linspace(0.25, 3.0, 12)
+    side = rng.choice([-1.0, 1.0], n)
+    traj = np.stack([np.tile(t, (n, 1)), side[:, None] * 0.3 * t, np.tile(0 * t, (n, 1))], -1)
+    rgb = rng.integers(0, 255, (n, 64, 64, 3), dtype=np.uint8)
+    rgb[side > 0, :, :32] = 255  # the image tells the side
+    cand = np.repeat(traj[:, None], 4, 1) * rng.uniform(0.2, 1.5, (n, 4, 1, 1))
+    return {
+        "rgb": rgb,
+        "depth": rng.uniform(0.5, 5, (n, 64, 64)).astype(np.float16),
+        "goal": np.stack([np.full(n, 3.0), 2 * side], -1).astype(np.float32),
+        "traj": traj.astype(np.float32),
+        "t": np.arange(n, dtype=np.int32),
+        "episode": np.repeat(np.arange(n // 4), 4).astype(np.int32),
+        "cand": cand.astype(np.float16),
+        "value": -np.abs(cand[:, :, -1, 0] - 2.0).astype(np.float32),
+        "instruction": np.array(["go to the desk"] * n),
+        "answer": np.array(
+            ["head left . goal far" if s > 0 else "head right . goal far" for s in side]
+        ),
+    }
+
+
+def test_planner_loop(tmp_path: Path) -> None:
+    import sparkd.train.planner as tp
+
+    orig = tp.FlowPlannerNet
+    tp.FlowPlannerNet = lambda cfg: orig(TINY_P)  # type: ignore[assignment,misc]
+    try:
+        meta = train_planner(synthetic(), tmp_path / "planner", steps=60, batch=16, lr=3e-3)
+    finally:
+        tp.FlowPlannerNet = orig  # type: ignore[misc]
+    assert meta["final_loss"] < meta["first_loss"]
+    p = FlowPlanner.load(str(tmp_path / "planner"))
+    assert p.cfg == TINY_P and (tmp_path / "planner" / "train.json").exists()
+
+
+def test_critic_loop(tmp_path: Path) -> None:
+    d = synthetic()
+    meta = train_critic(d, tmp_path / "critic", steps=60, batch=8, lr=3e-3, cfg=TINY_C, val=d)
+    assert meta["final_loss"] < meta["first_loss"]
+    assert meta["val"]["picked_value"] >= meta["val"]["random_value"]
+    SafetyCritic.load(str(tmp_path / "critic"))
+
+
+def test_vlm_and_bridge_loops(tmp_path: Path) -> None:
+    d = synthetic()
+    meta = train_vlm(d, tmp_path / "vlm", steps=80, batch=8, lr=3e-3, cfg=TINY_V, val=d)
+    assert meta["final_loss"] < 0.7 * meta["first_loss"]
+    r = VlmReasoner.load(str(tmp_path / "vlm"))
+    _toks, hidden, lengths = vlm_hidden(r, d, batch=10)
+    assert hidden.shape[1:] == (TINY_V.max_answer + 1, 1, 16) and (lengths >= 1).all()
+    planner = FlowPlannerNet(TINY_P)
+    meta = train_bridge(
+        planner,
+        d,
+        hidden,
+        lengths,
+        d,
+        tmp_path / "bridge",
+        steps=40,
+        batch=8,
+        planner_out=tmp_path / "planner",
+    )
+    assert meta["final_loss"] < meta["first_loss"]
+    b = LatentBridge.load(str(tmp_path / "bridge"))
+    assert b(hidden[0, :3].astype(np.float32)).shape == (8, 16)
+    FlowPlanner.load(str(tmp_path / "planner"))
+
+
+def test_fit_resume_restores_state(tmp_path: Path) -> None:
+    torch.manual_seed(0)
+    m = torch.nn.Linear(3, 1)
+    x, y = torch.randn(32, 3), torch.randn(32, 1)
+    state = tmp_path / "s.safetensors"
+    fit(
+        {"m": m},
+        lambda _s: ((m(x) - y) ** 2).mean(),
+        steps=20,
+        lr=1e-2,
+        state_path=state,
+        save_every=10,
+    )
+    w = m.weight.detach().clone()
+    m2 = torch.nn.Linear(3, 1)
+    opt = torch.optim.AdamW(m2.parameters())
+    assert load_state(state, {"m": m2}, opt) == 20
+    torch.testing.assert_close(m2.weight, w)
+    stats = fit(
+        {"m": m2},
+        lambda _s: ((m2(x) - y) ** 2).mean(),
+        steps=25,
+        lr=1e-2,
+        state_path=state,
+        resume=True,
+    )
+    assert stats["steps"] == 25
