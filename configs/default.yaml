@@ -28,7 +28,7 @@ planner:
   max_slot_age_s: 2.0   # older slots count as no guidance
 reasoner:
   min_cycle_s: 0.5      # a cycle starts at most every 0.5 s (2 Hz under `zero`)
-  max_tokens: 24
+  max_tokens: 32
   frames: 8
   stream_layers: null   # decoder layers streamed; null = the model's default
 latency:

@@ -127,7 +127,7 @@ class PlannerSettings(Section):
 
 class ReasonerSettings(Section):
     min_cycle_s: float = Field(default=0.5, ge=0)
-    max_tokens: int = Field(default=24, ge=1, le=4096)
+    max_tokens: int = Field(default=32, ge=1, le=4096)
     frames: int = Field(default=8, ge=1, le=64)
     stream_layers: list[int] | None = None  # decoder layers to stream; None = the model's default
 

@@ -38,6 +38,12 @@ class DataSettings:
     noise_prob: float = 0.3  # chance that a 1 s segment executes a perturbed plan
     max_stop_s: float = 2.0  # keep recording this long once at the goal, then end
     seed: int = 0
+    # DAgger / on-policy critic data: a planner checkpoint folder ("" = shipped) executes its own
+    # randomly selected candidate (the expert takes over for `beta` of the 1 s segments); the
+    # recorded critic candidates are then that planner's N_c samples, and `traj` stays the
+    # expert's relabel of the visited state.
+    policy: str | None = None
+    beta: float = 0.2
 
 
 # --- trajectory perturbations (critic negatives and DAgger noise) -------------------------------
@@ -182,28 +188,54 @@ def rollout(spec: Any, settings: DataSettings, episode_index: int) -> dict[str, 
         k: [] for k in ("rgb", "depth", "pose", "goal", "traj", "cand", "value", "answer", "t")
     }
     noisy_until = -1
+    expert_until = -1
     executed: np.ndarray | None = None
+    planner = _policy(settings.policy) if settings.policy is not None else None
     at_goal_ticks = 0
     tick = 0
     while not world.done:
         if tick % REPLAN_EVERY == 0:
             plan = expert.plan_full(world)
-            if tick >= noisy_until and rng.random() < settings.noise_prob / 5:
-                noisy_until = tick + 20
-            if tick < noisy_until:
-                executed = perturb(plan.traj, rng).astype(np.float32)
+            own: np.ndarray | None = None
+            if planner is not None:
+                from sparkd.models.planner import PointGoal
+
+                obs = world.observe()
+                g = world_to_robot(world.pose, world.goal).astype(np.float32)
+                own = planner.plan(
+                    obs.rgb,
+                    obs.depth,
+                    PointGoal(g),
+                    n_candidates=N_CRITIC,
+                    seed=tick + 7919 * episode_index,
+                    select="random",
+                ).candidates  # (N_c, H, 3)
+                if tick >= expert_until and rng.random() < settings.beta / 5:
+                    expert_until = tick + 20
+                idx = int(rng.integers(len(own)))
+                executed = plan.traj if tick < expert_until else own[idx]
             else:
-                executed = plan.traj
+                if tick >= noisy_until and rng.random() < settings.noise_prob / 5:
+                    noisy_until = tick + 20
+                if tick < noisy_until:
+                    executed = perturb(plan.traj, rng).astype(np.float32)
+                else:
+                    executed = plan.traj
             if tick % RECORD_EVERY == 0:
                 obs = world.observe()
                 pose = world.pose
-                lattice = plan.candidates
-                cands = [plan.traj]
-                for _ in range(N_CRITIC - 1):
-                    base = plan.traj if rng.random() < 0.6 else lattice[rng.integers(len(lattice))]
-                    other = lattice[rng.integers(len(lattice))]
-                    cands.append(perturb(base, rng, other).astype(np.float32))
-                cand = np.stack(cands)  # (M, H, 3)
+                if own is not None:
+                    cand = own.astype(np.float32)  # the planner's own candidates
+                else:
+                    lattice = plan.candidates
+                    cands = [plan.traj]
+                    for _ in range(N_CRITIC - 1):
+                        base = (
+                            plan.traj if rng.random() < 0.6 else lattice[rng.integers(len(lattice))]
+                        )
+                        other = lattice[rng.integers(len(lattice))]
+                        cands.append(perturb(base, rng, other).astype(np.float32))
+                    cand = np.stack(cands)  # (M, H, 3)
                 tw = robot_to_world(pose, cand)
                 values = safety_value(
                     tw,
@@ -247,6 +279,21 @@ def rollout(spec: Any, settings: DataSettings, episode_index: int) -> dict[str, 
         "ep_success": np.asarray([trace.success], bool),
     }
     return out
+
+
+_POLICIES: dict[str, Any] = {}
+
+
+def _policy(path: str) -> Any:
+    """The planner (without critic use: random selection) that drives DAgger rollouts, cached."""
+    if path not in _POLICIES:
+        import torch
+
+        from sparkd.models.planner import FlowPlanner
+
+        torch.set_num_threads(1)
+        _POLICIES[path] = FlowPlanner.load(path or None)
+    return _POLICIES[path]
 
 
 def _worker(args: tuple[str, str, int, int, DataSettings]) -> dict[str, np.ndarray]:
