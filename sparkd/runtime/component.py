@@ -103,6 +103,7 @@ class Component:
         self.args = args
         self.cfg = args.config
         self.stop = threading.Event()
+        self._signalled = False
         self.counters = BusCounters()
         robot = self.cfg.get("robot", {})
         self.keys = KeySpace(
@@ -118,7 +119,7 @@ class Component:
     def __enter__(self) -> Component:
         die_with_parent()
         for sig in (signal.SIGTERM, signal.SIGINT):
-            signal.signal(sig, lambda *_: self.stop.set())
+            signal.signal(sig, self._on_signal)
         st = self._stack
         self.session = open_session(child_bus_settings(self.cfg.get("zenoh", {})))
         st.callback(self.session.close)
@@ -140,6 +141,16 @@ class Component:
         st.callback(token.undeclare)
         log.info("%s up (clock %s, pid %d)", self.name, self.args.clock, os.getpid())
         return self
+
+    def _on_signal(self, *_: object) -> None:
+        # Runs on the main thread between bytecodes, possibly while an earlier handler is inside
+        # `stop.set()` holding the event's lock (SIGTERM from the supervisor and from
+        # PR_SET_PDEATHSIG arrive together): only the first signal may touch the lock, or the
+        # process deadlocks on itself and outlives the daemon.
+        if self._signalled:
+            return
+        self._signalled = True
+        self.stop.set()
 
     def __exit__(self, *exc: object) -> None:
         self.stop.set()
