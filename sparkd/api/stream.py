@@ -67,7 +67,8 @@ async def stream(websocket: WebSocket, episode_id: str, d: DaemonWsDep) -> None:
                     )
                 except TimeoutError:
                     slow = True
-                    d.metrics.ws_dropped.inc()
+                    if not sub.dropped:  # else its queue filled meanwhile: counted already
+                        d.metrics.ws_dropped.inc()
                     return  # abandon: the socket is stuck, uvicorn tears it down
         finally:
             reader.cancel()

@@ -291,8 +291,25 @@ class EpisodeManager:
                 if not ep.done.is_set():
                     ep.error = "simulator exited before the episode ended"
                 return
+            advance = asyncio.ensure_future(self._clock.advance(1, owner=ep.id))
+            ended = asyncio.ensure_future(ep.done.wait())
             try:
-                now = await self._clock.advance(1, owner=ep.id)
+                await asyncio.wait({advance, ended}, return_when=asyncio.FIRST_COMPLETED)
+            except BaseException:
+                advance.cancel()  # cancelled (shutdown): as when awaiting the advance directly
+                raise
+            finally:
+                ended.cancel()
+            if not advance.done():
+                # The simulator's final metrics (handed over on another zenoh thread than its
+                # ack) arrived only after the next tick went out: it has ended and will never
+                # ack that tick. Stop waiting for it; the tick completes with the others' acks.
+                self._clock.set_components(self._clock.components - {SIMULATOR})
+                with contextlib.suppress(ClockTimeout):
+                    await advance
+                return
+            try:
+                now = advance.result()
             except ClockTimeout as e:
                 ep.error = str(e)
                 return

@@ -2,31 +2,43 @@
 
 One daemon (sim clock, free loopback ports) serves the whole module, in file order: the clock
 hook, an episode watched over websocket and by a separate zenoh process, 50 websocket clients,
-a `kill -9` restart, and a clean shutdown that leaves no process behind.
+a raw-socket client that stops reading (dropped), a `kill -9` of the reasoner mid-episode (the
+episode goes on), a `kill -9` restart, a `kill -9` of the planner mid-episode under the wall
+clock (the robot stops within the trajectory TTL; the planner comes back), and a clean shutdown
+that leaves no process behind.
 """
 
 from __future__ import annotations
 
 import asyncio
+import base64
+import itertools
 import json
+import math
 import os
+import re
 import signal
 import socket
 import subprocess
 import sys
 import time
 from collections import Counter
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import Any
 
 import httpx
 import psutil
 import pytest
 import websockets
 
+from sparkd.config import PlannerSettings
+from sparkd.sim.robot import RobotSettings
+
 pytestmark = pytest.mark.slow
 ROOT = Path(__file__).resolve().parents[2]
 DT = 0.05
+TTL = PlannerSettings().traj_ttl_s
 
 
 def _port() -> int:
@@ -131,6 +143,72 @@ def _episode(daemon: Daemon, n_clients: int, duration: float) -> list[Counter[st
     return asyncio.run(asyncio.wait_for(_watch(url, n_clients), 150))
 
 
+def _metric(text: str, name: str, labels: str = "") -> float:
+    """The value of one sample on /metrics (0 when absent)."""
+    pat = re.escape(name) + (re.escape("{" + labels + "}") if labels else "") + r" ([0-9.eE+-]+)"
+    m = re.search(r"^" + pat + r"$", text, re.M)
+    return float(m.group(1)) if m else 0.0
+
+
+def _start(daemon: Daemon, duration: float, method: str = "stream") -> str:
+    r = daemon.http.post("/v1/episodes", json={"task": "vln", "scene": {"kind": "office", "seed": 1},
+                                               "method": method, "max_duration_s": duration})  # fmt: skip
+    assert r.status_code == 201, r.text
+    return str(r.json()["id"])
+
+
+class Recorder:
+    """A websocket client that keeps every event with its (monotonic) arrival time."""
+
+    def __init__(self, url: str) -> None:
+        self.url = url
+        self.events: list[tuple[float, dict[str, Any]]] = []
+        self.nbytes = 0
+
+    async def run(self) -> None:
+        async with websockets.connect(self.url, max_size=2**22) as ws:
+            async for raw in ws:
+                self.nbytes += len(raw)
+                ev = json.loads(raw)
+                self.events.append((time.monotonic(), ev))
+                if ev["type"] == "end":
+                    return
+
+    def of(self, kind: str, after: float = -math.inf) -> list[dict[str, Any]]:
+        return [e for t, e in self.events if e["type"] == kind and t > after]
+
+    async def until(self, cond: Callable[[], bool], timeout: float, what: str) -> None:
+        deadline = time.monotonic() + timeout
+        while not cond():
+            assert time.monotonic() < deadline, f"timed out waiting for {what}"
+            assert not self.of("end"), f"episode ended while waiting for {what}: {self.of('end')}"
+            await asyncio.sleep(0.05)
+
+
+async def _get(daemon: Daemon, path: str) -> httpx.Response:
+    return await asyncio.to_thread(daemon.http.get, path)
+
+
+async def _processes(daemon: Daemon) -> dict[str, dict[str, Any]]:
+    return {p["name"]: p for p in (await _get(daemon, "/v1/processes")).json()}
+
+
+async def _kill_and_wait_restart(
+    daemon: Daemon, name: str, within: float = 3.0
+) -> tuple[dict[str, Any], dict[str, Any], float]:
+    """`kill -9` the process; returns (before, after, monotonic time the new pid was seen)."""
+    before = (await _processes(daemon))[name]
+    assert before["pid"] is not None, before
+    os.kill(before["pid"], signal.SIGKILL)
+    t0 = time.monotonic()
+    while time.monotonic() - t0 < within:
+        p = (await _processes(daemon))[name]
+        if p["pid"] not in (None, before["pid"]):
+            return before, p, time.monotonic()
+        await asyncio.sleep(0.05)
+    raise AssertionError(f"{name} not restarted within {within} s")
+
+
 def test_episode_stream_and_remote_zenoh_subscriber(daemon: Daemon) -> None:
     sub = subprocess.Popen(
         [sys.executable, str(ROOT / "clients/examples/zenoh_subscriber.py"),
@@ -166,6 +244,111 @@ def test_fifty_clients_do_not_slow_the_episode(daemon: Daemon) -> None:
     assert all(c["end"] == 1 for c in many)
 
 
+def _raw_ws_handshake(port: int, path: str) -> socket.socket:
+    """A websocket client on a real socket that never reads after the handshake.
+
+    Tiny receive buffer and MSS: the daemon's kernel send buffer for this connection stays small
+    (≈ tens of kB instead of MBs on loopback), so a stalled reader is noticed within an episode.
+    """
+    s = socket.socket()
+    s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 1024)
+    s.setsockopt(socket.IPPROTO_TCP, socket.TCP_MAXSEG, 88)
+    s.settimeout(10)
+    s.connect(("127.0.0.1", port))
+    key = base64.b64encode(os.urandom(16)).decode()
+    s.sendall(
+        f"GET {path} HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nUpgrade: websocket\r\n"
+        f"Connection: Upgrade\r\nSec-WebSocket-Key: {key}\r\nSec-WebSocket-Version: 13\r\n\r\n".encode()
+    )  # fmt: skip
+    head = b""
+    while b"\r\n\r\n" not in head:
+        chunk = s.recv(1)  # byte by byte: no websocket frame is read here
+        assert chunk, head
+        head += chunk
+    assert head.startswith(b"HTTP/1.1 101"), head
+    return s
+
+
+def test_client_that_stops_reading_is_dropped(daemon: Daemon) -> None:
+    m0 = daemon.http.get("/metrics").text
+    dropped0 = _metric(m0, "sparkd_ws_dropped_clients_total")
+    # `single`: the robot idles while the VLM reasons, so no collision ends the episode early
+    # and it runs its whole duration (the stalled socket needs ≥ 100 kB of events to fill).
+    eid = _start(daemon, 30.0, "single")
+    raw = _raw_ws_handshake(daemon.port, f"/v1/episodes/{eid}/stream")
+    try:
+        rec = Recorder(f"ws://127.0.0.1:{daemon.port}/v1/episodes/{eid}/stream")
+        asyncio.run(asyncio.wait_for(rec.run(), 150))
+        (end,) = rec.of("end")
+        assert end["status"] == "finished", end
+        # The reading client got every tick of the episode, in order, none missing.
+        ticks = [e["tick"] for e in rec.of("tick")]
+        assert ticks == list(range(end["ticks"])), (ticks[:5], len(ticks), end["ticks"])
+        # The stalled one is dropped: its send blocks past stream_send_timeout_s (or its queue
+        # fills), it is counted and its handler is gone.
+        deadline = time.monotonic() + 20
+        while True:
+            text = daemon.http.get("/metrics").text
+            if _metric(text, "sparkd_ws_dropped_clients_total") >= dropped0 + 1:
+                break
+            assert time.monotonic() < deadline, f"stalled client not dropped ({rec.nbytes} B sent)"
+            time.sleep(0.2)
+        assert _metric(text, "sparkd_ws_dropped_clients_total") == dropped0 + 1
+        # Reading now, the client finds the connection closed by the server (EOF or reset)
+        # after the frames that were in flight. (No 1013 close frame: it would queue behind the
+        # stuck data; the 1013 reaches a client that is slow but still reading.)
+        got, closed = 0, False
+        deadline = time.monotonic() + 20
+        while time.monotonic() < deadline:
+            try:
+                chunk = raw.recv(65536)
+            except ConnectionResetError:
+                closed = True
+                break
+            except TimeoutError:
+                continue
+            if not chunk:
+                closed = True
+                break
+            got += len(chunk)
+        assert closed, f"server kept the dropped connection open ({got} B read)"
+        assert got < rec.nbytes, (got, rec.nbytes)
+    finally:
+        raw.close()
+    deadline = time.monotonic() + 10
+    while _metric(daemon.http.get("/metrics").text, "sparkd_ws_clients") != 0.0:
+        assert time.monotonic() < deadline, "stream handlers left behind"
+        time.sleep(0.2)
+
+
+def test_reasoner_kill9_mid_episode_continues(daemon: Daemon) -> None:
+    restarts0 = _metric(
+        daemon.http.get("/metrics").text, "sparkd_process_restarts_total", 'process="reasoner"'
+    )
+
+    async def scenario() -> tuple[Recorder, dict[str, Any], dict[str, Any], float]:
+        eid = _start(daemon, 8.0)
+        rec = Recorder(f"ws://127.0.0.1:{daemon.port}/v1/episodes/{eid}/stream")
+        watch = asyncio.create_task(rec.run())
+        await rec.until(lambda: len(rec.of("token")) >= 1, 120, "the first token")
+        before, after, t_new = await _kill_and_wait_restart(daemon, "reasoner")
+        await asyncio.wait_for(watch, 150)
+        return rec, before, after, t_new
+
+    rec, before, after, t_new = asyncio.run(scenario())
+    assert after["restarts"] == before["restarts"] + 1, (before, after)
+    text = daemon.http.get("/metrics").text
+    restarts = _metric(text, "sparkd_process_restarts_total", 'process="reasoner"')
+    assert restarts == restarts0 + 1, text
+    # The episode went on: it finished normally, with ticks and tokens after the restart.
+    (end,) = rec.of("end")
+    assert end["status"] == "finished" and end["error"] is None, end
+    assert rec.of("tick", after=t_new), "no tick after the reasoner restart"
+    assert rec.of("token", after=t_new), "no token after the reasoner restart"
+    ticks = [e["tick"] for e in rec.of("tick")]
+    assert ticks == sorted(ticks), ticks
+
+
 def test_restart_after_kill9(daemon: Daemon) -> None:
     procs = {p["name"]: p for p in daemon.http.get("/v1/processes").json()}
     old = procs["planner"]["pid"]
@@ -182,6 +365,75 @@ def test_restart_after_kill9(daemon: Daemon) -> None:
     assert new["restarts"] == procs["planner"]["restarts"] + 1
     text = daemon.http.get("/metrics").text
     assert 'sparkd_process_restarts_total{process="planner"} 1.0' in text
+
+
+def _plan_id(ev: dict[str, Any]) -> tuple[Any, ...]:
+    """What tells one plan from the next in `tick` events (the measured compute time is unique)."""
+    return (ev["plan_latency"], ev["slot"]["cycle"], ev["slot"]["k"], ev["slot"]["age"])
+
+
+def test_planner_kill9_robot_stops_within_ttl_and_planner_returns(daemon: Daemon) -> None:
+    # Under the sim clock a dead planner stalls lockstep time (nothing moves, the TTL never runs
+    # out); the TTL is a wall-time safety behaviour, so this test runs the daemon's wall clock.
+    r = daemon.http.put("/v1/clock", json={"mode": "wall", "dt": DT})
+    assert r.status_code == 200, r.text
+    daemon.wait_ready()
+
+    def moving(events: list[dict[str, Any]]) -> bool:
+        return len(events) >= 2 and any(
+            max(abs(a - b) for a, b in zip(e0["pose"], e1["pose"], strict=True)) > 1e-3
+            for e0, e1 in itertools.pairwise(events)
+        )
+
+    async def scenario() -> Recorder:
+        eid = _start(daemon, 120.0)
+        rec = Recorder(f"ws://127.0.0.1:{daemon.port}/v1/episodes/{eid}/stream")
+        watch = asyncio.create_task(rec.run())
+        await rec.until(
+            lambda: (
+                len({_plan_id(e) for e in rec.of("tick")}) >= 4 and moving(rec.of("tick")[-20:])
+            ),
+            90,
+            "plans and a moving robot",
+        )
+        _, _, t_new = await _kill_and_wait_restart(daemon, "planner")
+        last = _plan_id(rec.of("tick")[-1])
+        await rec.until(
+            lambda: (
+                len({_plan_id(e) for e in rec.of("tick", after=t_new)} - {last}) >= 3
+                and moving(rec.of("tick", after=t_new))
+            ),
+            90,
+            "plans from the restarted planner and the robot moving again",
+        )
+        await asyncio.to_thread(daemon.http.post, f"/v1/episodes/{eid}/stop")
+        await asyncio.wait_for(watch, 60)
+        return rec
+
+    rec = asyncio.run(scenario())
+    (end,) = rec.of("end")
+    assert end["status"] == "stopped", end
+    ticks = rec.of("tick")
+    changes = [i for i in range(1, len(ticks)) if _plan_id(ticks[i]) != _plan_id(ticks[i - 1])]
+    # The outage: the longest stretch (clock time) without a new plan.
+    a, b = max(
+        itertools.pairwise(changes),
+        key=lambda ab: ticks[ab[1]]["time"] - ticks[ab[0]]["time"],
+    )
+    t_last, t_back = ticks[a]["time"], ticks[b]["time"]
+    rs = RobotSettings()
+    brake = max(rs.v_max / rs.a_max, rs.w_max / rs.alpha_max)  # from full speed to standstill
+    assert t_back - t_last > TTL + brake + 2 * DT, (t_last, t_back)
+    # The TTL runs out one tick past t_last at the latest; from there the robot brakes, one
+    # world step of DT per tick, to a standstill and the pose stays put until the next plan.
+    expired = next(i for i in range(a, b) if ticks[i]["time"] >= t_last + TTL + DT)
+    still = ticks[expired + math.ceil(brake / DT) + 1 : b]
+    assert len(still) >= 2, (expired, b)
+    ref = still[0]["pose"]
+    for e in still:
+        assert max(abs(p - q) for p, q in zip(e["pose"], ref, strict=True)) < 1e-6, (e, ref)
+    # The planner came back and the robot moves again on its plans.
+    assert moving(ticks[b:]), "robot did not move after the planner restart"
 
 
 def test_shutdown_leaves_no_process(daemon: Daemon) -> None:
