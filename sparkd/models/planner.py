@@ -45,6 +45,8 @@ class PlannerConfig:
     mlp_ratio: float = 2.0
     goal_dim: int = 6  # goal_features() width
     traj_scale: tuple[float, float, float] = (1.5, 1.5, 1.0)  # x, y (m), yaw (rad)
+    critic_rule: str = "argmax"  # select="critic": "argmax" (eq. 18) or "filter", see FlowPlanner
+    safe_threshold: float = -1.0  # "filter": critic scores below this are vetoed
 
 
 @dataclass(frozen=True)
@@ -189,6 +191,11 @@ class FlowPlanner:
         self.cfg = net.cfg
         self.critic = critic
         self.noise_scale = 1.0  # sampling temperature of the prior, see FlowPlannerNet.sample
+        # select="critic" rule: "argmax" = τ* = argmax of the critic (eq. 18); "filter" = the
+        # critic only vetoes: candidates scoring below `safe_threshold` (or, if all do, all but
+        # the best) are dropped and τ* is the planner's own consensus (medoid) of the rest.
+        self.critic_rule = net.cfg.critic_rule
+        self.safe_threshold = net.cfg.safe_threshold
 
     @classmethod
     def load(cls, path: str | None = None, critic_path: str | None = None) -> FlowPlanner:
@@ -224,6 +231,16 @@ class FlowPlanner:
             raise TypeError(f"unsupported goal {goal!r}")
         return tok[None]  # (1, T_g, d)
 
+    def _filter_select(self, cands: torch.Tensor, scores: torch.Tensor) -> int:
+        """Critic veto + planner consensus: the medoid (least mean waypoint distance to all
+        candidates) among the candidates the critic deems safe."""
+        keep = scores >= self.safe_threshold
+        if not bool(keep.any()):
+            keep = scores >= scores.max()
+        flat = cands[..., :2].reshape(cands.shape[0], -1)  # (Nc, 2H)
+        dist = torch.cdist(flat, flat).mean(dim=1)  # (Nc,)
+        return int(torch.argmin(torch.where(keep, dist, torch.full_like(dist, float("inf")))))
+
     @torch.inference_mode()
     def plan(
         self,
@@ -248,7 +265,9 @@ class FlowPlanner:
             scores = self.critic.score_tensor(rgbd, cands)  # (Nc,)
         else:
             scores = torch.zeros(n_candidates)
-        if select == "critic":
+        if select == "critic" and self.critic_rule == "filter":
+            index = self._filter_select(cands, scores)
+        elif select == "critic":
             index = int(torch.argmax(scores))
         elif select == "random":
             index = int(torch.randint(n_candidates, (1,), generator=gen))

@@ -87,9 +87,15 @@ def train_critic(
     progress: bool = False,
     val: dict[str, np.ndarray] | None = None,
     data_meta: dict[str, Any] | None = None,
+    init: str | None = None,
 ) -> dict[str, Any]:
+    """`init`: a critic checkpoint folder to fine-tune from ("" = the shipped one)."""
     rng = setup(seed)
-    net = SafetyCriticNet(cfg or CriticConfig())
+    if init is not None:
+        net = SafetyCritic.load(init or None).net
+        net.requires_grad_(True)
+    else:
+        net = SafetyCriticNet(cfg or CriticConfig())
     stats = fit(
         {"critic": net},
         lambda _s: critic_loss(net, data, rng, batch),
@@ -109,6 +115,7 @@ def train_critic(
         lr=lr,
         samples=len(data["value"]),
         data=data_meta,
+        init=None if init is None else (init or "shipped"),
         **stats,
     )
     SafetyCritic(net).save(str(out), train_meta=meta)

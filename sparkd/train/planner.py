@@ -64,9 +64,15 @@ def train_planner(
     cfg: PlannerConfig | None = None,
     progress: bool = False,
     data_meta: dict[str, Any] | None = None,
+    init: str | None = None,
 ) -> dict[str, Any]:
+    """`init`: a planner checkpoint folder to fine-tune from ("" = the shipped one)."""
     rng = setup(seed)
-    net = FlowPlannerNet(cfg or PlannerConfig())
+    if init is not None:
+        net = FlowPlanner.load(init or None).net
+        net.requires_grad_(True)
+    else:
+        net = FlowPlannerNet(cfg or PlannerConfig())
     stats = fit(
         {"planner": net},
         lambda _s: point_loss(net, data, rng, batch),
@@ -85,6 +91,7 @@ def train_planner(
         lr=lr,
         samples=len(data["t"]),
         data=data_meta,
+        init=None if init is None else (init or "shipped"),
         **stats,
     )
     FlowPlanner(net).save(str(out), train_meta=meta)

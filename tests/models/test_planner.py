@@ -61,6 +61,29 @@ def test_critic_selection_is_argmax_and_random_differs(planner: FlowPlanner) -> 
         planner.plan(rgb, depth, None, select="best")  # type: ignore[arg-type]
 
 
+def test_filter_rule_vetoes_unsafe_and_takes_the_consensus(planner: FlowPlanner) -> None:
+    """critic_rule="filter": τ* is the medoid of the candidates the critic does not veto; if it
+    vetoes all, the critic's best."""
+    cands = torch.zeros(5, 12, 3)
+    cands[:, :, 0] = torch.tensor([0.0, 1.0, 1.1, 1.2, 5.0])[
+        :, None
+    ]  # 1.1 is the medoid of 1.0–1.2
+    scores = torch.tensor([3.0, 0.0, 0.0, 0.0, 2.0])
+    planner.safe_threshold = -1.0
+    assert planner._filter_select(cands, scores) == 2
+    scores = torch.tensor(
+        [3.0, -2.0, -2.0, -2.0, 2.0]
+    )  # only 0 and 4 are safe: 0 is nearer the rest
+    assert planner._filter_select(cands, scores) == 0
+    assert planner._filter_select(cands, torch.full((5,), -3.0) + torch.arange(5.0) * 0.1) == 4
+    planner.critic_rule = "filter"
+    rgb, depth = obs()
+    res = planner.plan(rgb, depth, None, n_candidates=8, seed=2)
+    assert res.index == planner._filter_select(
+        torch.as_tensor(res.candidates), torch.as_tensor(res.scores)
+    )
+
+
 def test_plan_is_deterministic_per_seed(planner: FlowPlanner) -> None:
     rgb, depth = obs()
     a = planner.plan(rgb, depth, None, seed=5).candidates
