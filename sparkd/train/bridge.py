@@ -7,6 +7,14 @@
    the slots only (modality "language", no goal coordinate), jointly updating the bridge and the
    planner; a point-goal batch is mixed into every step so the PointNav path keeps working.
    The `meanpool` ablation bridge is trained the same way against the final, frozen planner.
+3. Two terms make the slots carry (and the planner use) the intent, also for early prefixes:
+   * `intent_loss`: a small training-only head reads the mean slot and predicts the privileged
+     coarse heading class (the `head` clause label, 7 classes) and the direction of the expert
+     trajectory (cos, sin of its bearing at waypoint 7), on the same random prefixes;
+   * `contrastive_loss` (instruction-contrastive): the same observation with the slots of another
+     sample whose expert trajectory goes elsewhere must explain the expert trajectory worse than
+     its own slots (hinge on the per-sample flow loss, shared noise and flow time).
+   The head is not part of the shipped bridge (eq. 9–12 unchanged).
 """
 
 from __future__ import annotations
@@ -18,9 +26,11 @@ from typing import Any
 
 import numpy as np
 import torch
+from torch import nn
 
 from sparkd.models.bridge import BridgeConfig, LatentBridge, LatentBridgeNet
 from sparkd.models.planner import LANG, FlowPlanner, FlowPlannerNet
+from sparkd.models.reasoning import HEADINGS
 from sparkd.models.vlm import VlmReasoner
 from sparkd.train.common import fit, metadata, setup
 from sparkd.train.planner import obs_batch, point_loss
@@ -63,6 +73,74 @@ def vlm_hidden(
     return toks, hid, lengths
 
 
+def heading_labels(answers: np.ndarray) -> np.ndarray:
+    """Index into HEADINGS of each answer's `head <dir>` clause (-1 if it has none)."""
+    out = np.full(len(answers), -1, np.int64)
+    for i, a in enumerate(answers):
+        first = str(a).split(" . ")[0]
+        if first.startswith("head "):
+            w = first[len("head ") :]
+            out[i] = HEADINGS.index(w) if w in HEADINGS else -1
+    return out
+
+
+def traj_direction(traj: torch.Tensor, waypoint: int = 7) -> torch.Tensor:
+    """(cos, sin) of the bearing of waypoint `waypoint` of metric trajectories (B,H,3) -> (B,2)."""
+    p = traj[:, min(waypoint, traj.shape[1] - 1), :2]
+    return p / p.norm(dim=-1, keepdim=True).clamp(min=1e-6)
+
+
+class IntentHead(nn.Module):
+    """Training-only probe on the mean slot: heading-class logits (7) + trajectory direction (2)."""
+
+    def __init__(self, d: int) -> None:
+        super().__init__()
+        self.net = nn.Sequential(nn.LayerNorm(d), nn.Linear(d, d), nn.GELU())
+        self.cls = nn.Linear(d, len(HEADINGS))
+        self.dir = nn.Linear(d, 2)
+
+    def forward(self, slots: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+        z = self.net(slots.mean(dim=1))
+        return self.cls(z), self.dir(z)
+
+
+def intent_loss(
+    head: IntentHead, slots: torch.Tensor, labels: torch.Tensor, traj: torch.Tensor
+) -> torch.Tensor:
+    logits, direction = head(slots)
+    ok = labels >= 0
+    ce = (
+        nn.functional.cross_entropy(logits[ok], labels[ok])
+        if bool(ok.any())
+        else logits.sum() * 0.0
+    )
+    return ce + ((direction - traj_direction(traj)) ** 2).sum(-1).mean()
+
+
+def per_sample_flow_loss(
+    planner: FlowPlannerNet,
+    rgbd: torch.Tensor,
+    traj: torch.Tensor,
+    slot_sets: list[torch.Tensor],
+) -> list[torch.Tensor]:
+    """Rectified-flow loss (eq. 16) per sample for each slot set, with the observation encoding,
+    noise tau_0 and flow time s shared between the sets: [(B,), ...]."""
+    b = traj.shape[0]
+    modality = torch.full((b,), LANG)
+    z_obs = planner.encoder(rgbd)
+    tau1 = traj / planner.scale
+    tau0 = torch.randn_like(tau1)
+    s = torch.rand(b)
+    tau_s = (1 - s[:, None, None]) * tau0 + s[:, None, None] * tau1
+    out = []
+    for slots in slot_sets:
+        z_g, mask_g = planner.goal_tokens(modality, None, slots)
+        mask = torch.cat([torch.zeros(b, z_obs.shape[1], dtype=torch.bool), mask_g], dim=1)
+        v = planner.velocity(tau_s, s, planner.context_kv(z_obs, z_g), mask)
+        out.append(((v - (tau1 - tau0)) ** 2).mean(dim=(1, 2)))
+    return out
+
+
 def lang_loss(
     planner: FlowPlannerNet,
     bridge: LatentBridgeNet,
@@ -71,6 +149,11 @@ def lang_loss(
     lengths: np.ndarray,
     rng: np.random.Generator,
     batch: int,
+    head: IntentHead | None = None,
+    labels: np.ndarray | None = None,
+    intent_w: float = 0.0,
+    contrast_w: float = 0.0,
+    margin: float = 0.2,
 ) -> torch.Tensor:
     idx = rng.integers(len(lengths), size=batch)
     k = np.minimum(rng.integers(1, lengths[idx] + 1), lengths[idx])  # random prefix lengths
@@ -78,8 +161,18 @@ def lang_loss(
     h = torch.as_tensor(hidden[idx, :kmax].astype(np.float32))  # (B, kmax, L, D)
     slots = bridge(h, torch.as_tensor(k))  # (B, N, d)
     rgbd, _, traj = obs_batch(data, idx, np.zeros(batch, bool))
-    modality = torch.full((batch,), LANG)
-    return planner.loss(rgbd, traj, modality, slots=slots)
+    if contrast_w <= 0.0:
+        loss = planner.loss(rgbd, traj, modality=torch.full((batch,), LANG), slots=slots)
+    else:
+        # another sample's slots; the hinge only where its expert trajectory differs (> 0.5 m)
+        perm = torch.as_tensor(np.roll(np.arange(batch), 1 + int(rng.integers(batch - 1 or 1))))
+        far = (traj[:, -1, :2] - traj[perm, -1, :2]).norm(dim=-1) > 0.5
+        own, other = per_sample_flow_loss(planner, rgbd, traj, [slots, slots[perm]])
+        hinge = torch.relu(margin + own - other) * far.float()
+        loss = own.mean() + contrast_w * hinge.sum() / far.float().sum().clamp(min=1.0)
+    if head is not None and intent_w > 0.0 and labels is not None:
+        loss = loss + intent_w * intent_loss(head, slots, torch.as_tensor(labels[idx]), traj)
+    return loss
 
 
 def train_bridge(
@@ -102,7 +195,12 @@ def train_bridge(
     state_dir: Path | None = None,
     progress: bool = False,
     data_meta: dict[str, Any] | None = None,
+    intent_w: float = 0.5,
+    contrast_w: float = 0.5,
+    init_bridge: str | None = None,
 ) -> dict[str, Any]:
+    """`intent_w` / `contrast_w`: weights of the intent probe and the instruction-contrastive
+    hinge (0 = the plain language loss); `init_bridge`: a bridge checkpoint to start from."""
     rng = setup(seed)
     cfg = BridgeConfig(
         hidden_dim=hidden.shape[-1],
@@ -112,16 +210,35 @@ def train_bridge(
         kind=kind,  # type: ignore[arg-type]
     )
     bridge = LatentBridgeNet(cfg)
+    if init_bridge is not None:
+        bridge = LatentBridge.load(init_bridge, kind=kind).net
+        bridge.requires_grad_(True)
+    head = IntentHead(cfg.d)
+    labels = heading_labels(vln["answer"]) if "answer" in vln else None
     for p in planner.parameters():
         p.requires_grad_(train_planner)
-    groups: list[dict[str, Any]] = [{"params": list(bridge.parameters()), "lr": lr}]
-    modules: dict[str, torch.nn.Module] = {"bridge": bridge}
+    groups: list[dict[str, Any]] = [
+        {"params": [*bridge.parameters(), *head.parameters()], "lr": lr}
+    ]
+    modules: dict[str, torch.nn.Module] = {"bridge": bridge, "intent_head": head}
     if train_planner:
         groups.append({"params": list(planner.parameters()), "lr": planner_lr})
         modules["planner"] = planner
 
     def loss(_s: int) -> torch.Tensor:
-        lang = lang_loss(planner, bridge, vln, hidden, lengths, rng, batch)
+        lang = lang_loss(
+            planner,
+            bridge,
+            vln,
+            hidden,
+            lengths,
+            rng,
+            batch,
+            head=head,
+            labels=labels,
+            intent_w=intent_w,
+            contrast_w=contrast_w,
+        )
         if not train_planner:
             return lang
         return lang + 0.5 * point_loss(planner, point_data, rng, batch // 2)
@@ -145,6 +262,9 @@ def train_bridge(
         lr=lr,
         planner_lr=planner_lr,
         trained_planner=train_planner,
+        intent_w=intent_w,
+        contrast_w=contrast_w,
+        init_bridge=init_bridge,
         samples=len(lengths),
         data=data_meta,
         **stats,
