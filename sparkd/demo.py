@@ -6,6 +6,7 @@ is; falls back to the transport benchmark otherwise. This is the CLI's job, so i
 
 from __future__ import annotations
 
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -15,7 +16,10 @@ ROOT = Path(__file__).resolve().parent.parent
 
 def main() -> int:
     out = ROOT / "runs" / "demo"
-    out.mkdir(parents=True, exist_ok=True)
+    # The demo is a fresh run: `sparkd bench` resumes from results.jsonl, which would otherwise
+    # replay rows of earlier checkpoints.
+    shutil.rmtree(out, ignore_errors=True)
+    out.mkdir(parents=True)
     cmd = [sys.executable, "-m", "sparkd", "bench", "--suite", "quick", "--out", str(out)]
     print("$", " ".join(cmd), flush=True)
     rc = subprocess.call(cmd)

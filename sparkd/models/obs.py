@@ -11,8 +11,9 @@ DEPTH_SCALE_M = 5.0  # depth is clipped to 0.1–5 m by the renderer; /5 puts it
 
 def rgbd_tensor(rgb: np.ndarray, depth: np.ndarray, size: int = 64) -> torch.Tensor:
     """uint8 (h,w,3) or (B,h,w,3) RGB + float (h,w) or (B,h,w) depth (m) -> (B, 4, size, size)."""
-    rgb_t = torch.as_tensor(np.ascontiguousarray(rgb))
-    depth_t = torch.as_tensor(np.ascontiguousarray(depth, dtype=np.float32))
+    # Copies: arrays decoded off the wire are read-only views, which torch refuses to wrap.
+    rgb_t = torch.from_numpy(np.array(rgb, dtype=np.uint8, order="C"))
+    depth_t = torch.from_numpy(np.array(depth, dtype=np.float32, order="C"))
     if rgb_t.ndim == 3:
         rgb_t, depth_t = rgb_t[None], depth_t[None]
     x = torch.cat(
