@@ -116,7 +116,7 @@ class LatentBridge:
 
     @torch.inference_mode()
     def __call__(self, hidden_prefix: np.ndarray) -> np.ndarray:
-        h = torch.as_tensor(np.asarray(hidden_prefix, dtype=np.float32))
+        h = torch.from_numpy(np.array(hidden_prefix, dtype=np.float32))
         if h.ndim != 3 or h.shape[0] < 1:
             raise ValueError(f"hidden_prefix must be (k>=1, L, D), got {tuple(h.shape)}")
         return self.net(h[None])[0].numpy().astype(np.float32)  # (N, d)

@@ -126,7 +126,7 @@ class SafetyCritic:
     def score(self, rgb: np.ndarray, depth: np.ndarray, candidates: np.ndarray) -> np.ndarray:
         """rgb uint8 (h,w,3), depth (h,w) m, candidates (Nc,H,3) robot frame -> (Nc,) float32."""
         rgbd = rgbd_tensor(rgb, depth, self.cfg.image_size)
-        cands = torch.as_tensor(np.asarray(candidates, dtype=np.float32))
+        cands = torch.from_numpy(np.array(candidates, dtype=np.float32))
         return self.score_tensor(rgbd, cands).numpy().astype(np.float32)
 
 

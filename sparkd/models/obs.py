@@ -33,7 +33,7 @@ def rgbd_tensor(rgb: np.ndarray, depth: np.ndarray, size: int = 64) -> torch.Ten
 
 def goal_features(xy: np.ndarray | torch.Tensor) -> torch.Tensor:
     """Robot-frame goal (B,2) or (2,) -> (B, 6): x, y (/5 m), log-distance, bearing cos/sin, near."""
-    g = torch.as_tensor(np.asarray(xy, dtype=np.float32)) if not torch.is_tensor(xy) else xy
+    g = torch.from_numpy(np.array(xy, dtype=np.float32)) if not torch.is_tensor(xy) else xy
     g = g.float().reshape(-1, 2)
     dist = g.norm(dim=-1, keepdim=True)  # (B, 1)
     bearing = torch.atan2(g[:, 1:2], g[:, 0:1])  # (B, 1)

@@ -223,7 +223,7 @@ class FlowPlanner:
             feat = goal_features(np.asarray(goal.xy, dtype=np.float32).reshape(1, 2))
             tok = net.w_g(feat) + net.modality.weight[POINT]  # (1, d)
         elif isinstance(goal, SlotGoal):
-            slots = torch.as_tensor(np.asarray(goal.slots, dtype=np.float32))
+            slots = torch.from_numpy(np.array(goal.slots, dtype=np.float32))
             if slots.shape != self.slot_shape:
                 raise ValueError(f"slots shape {tuple(slots.shape)} != {self.slot_shape}")
             tok = slots + net.modality.weight[LANG]  # (N, d)
