@@ -78,12 +78,12 @@ def run(args: argparse.Namespace) -> int:
     ddir = Path(args.data_dir)
     stages = ["data", "planner", "critic", "vlm", "bridge"] if args.stage == "all" else [args.stage]
     report: dict[str, Any] = {}
-    t0 = time.time()
+    t0 = time.monotonic()
     for stage in stages:
-        t = time.time()
+        t = time.monotonic()
         report[stage] = _run_stage(stage, args, root, ddir)
-        log.info("stage %s done in %.0f s", stage, time.time() - t)
-    report["total_s"] = round(time.time() - t0, 1)
+        log.info("stage %s done in %.0f s", stage, time.monotonic() - t)
+    report["total_s"] = round(time.monotonic() - t0, 1)
     if args.json:
         print(json.dumps(report, indent=2, default=str))
     return 0

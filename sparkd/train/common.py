@@ -111,7 +111,7 @@ def fit(
     for m in modules.values():
         m.train()
     losses: list[float] = []
-    t0 = time.time()
+    t0 = time.monotonic()
     bar = None
     if progress:
         from tqdm import tqdm
@@ -158,7 +158,7 @@ def fit(
         "steps": steps,
         "first_loss": float(np.mean(losses[:k])) if losses else None,
         "final_loss": float(np.mean(losses[-k:])) if losses else None,
-        "train_s": round(time.time() - t0, 1),
+        "train_s": round(time.monotonic() - t0, 1),
     }
 
 
