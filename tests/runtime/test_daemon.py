@@ -273,8 +273,8 @@ def test_client_that_stops_reading_is_dropped(daemon: Daemon) -> None:
     m0 = daemon.http.get("/metrics").text
     dropped0 = _metric(m0, "sparkd_ws_dropped_clients_total")
     # `single`: the robot idles while the VLM reasons, so no collision ends the episode early
-    # and it runs its whole duration (the stalled socket needs ≥ 100 kB of events to fill).
-    eid = _start(daemon, 30.0, "single")
+    # and it runs its whole duration: ≈ 2× the ≈ 120 kB the stalled socket's buffers can hold.
+    eid = _start(daemon, 60.0, "single")
     raw = _raw_ws_handshake(daemon.port, f"/v1/episodes/{eid}/stream")
     try:
         rec = Recorder(f"ws://127.0.0.1:{daemon.port}/v1/episodes/{eid}/stream")
