@@ -9,7 +9,7 @@ JSON --clock wall|sim``. It
 * opens its own zenoh session connecting to the daemon's endpoint, declares its liveliness token
   ``{prefix}/{robot}/alive/{name}`` and publishes a heartbeat every second on the metrics key
   (``episode_id = "@{name}"``) carrying its bus counters, which the daemon shows on /metrics;
-* takes time from a ``WallClock`` or a lockstep ``SimClock`` follower, never from time.time().
+* takes time from a ``WallClock`` or a lockstep ``SimClock`` follower, never from the system wall clock directly.
 """
 
 from __future__ import annotations

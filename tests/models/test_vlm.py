@@ -60,7 +60,7 @@ def test_generate_streams_token_steps(model: TinyVlm) -> None:
     r = tiny_reasoner(model)
     frames = np.random.default_rng(0).integers(0, 255, (5, 48, 48, 3), dtype=np.uint8)
     steps = list(r.generate(frames, "walk to the desk", max_tokens=6))
-    assert 1 <= len(steps) <= 6 and steps[-1].final
+    assert 0 < len(steps) <= 6 and steps[-1].final
     assert [s.k for s in steps] == list(range(1, len(steps) + 1))
     for s in steps:
         assert s.hidden.shape == (2, 32) and s.hidden.dtype == np.float32
