@@ -33,6 +33,7 @@ COLORS = {
     "meanpool": "#9467BD",
     "single": "#2CA02C",
     "s1": "#17BECF",
+    "s1_random": "#9EDAE5",
     "pathfollower": "#7F7F7F",
     "orca": "#BCBD22",
     "expert": "#8C564B",

@@ -29,13 +29,14 @@ except ImportError:  # pragma: no cover - older metrics module
 
 log = logging.getLogger(__name__)
 
-METHOD_ORDER = ("stream", "wta", "meanpool", "single", "s1", "pathfollower", "orca", "expert")
+METHOD_ORDER = ("stream", "wta", "meanpool", "single", "s1", "s1_random", "pathfollower", "orca", "expert")
 METHOD_LABEL = {
     "stream": "stream (SPARK-VLN, token-wise streaming)",
     "wta": "wta (Wait-then-Act)",
     "meanpool": "meanpool (Mean-Pool bridge)",
     "single": "single (reason-then-act)",
     "s1": "s1 (flow planner, point goal)",
+    "s1_random": "s1_random (s1 ablation: random candidate, no critic)",
     "pathfollower": "pathfollower † (oracle)",
     "orca": "orca † (oracle)",
     "expert": "expert † (oracle)",

@@ -64,9 +64,12 @@ METHODS: dict[str, MethodSpec] = {
         )
         for n in ("stream", "wta", "meanpool", "single")
     },
-    "s1": MethodSpec(
-        "s1", _no_controller, auto_stop=True, privileged=False, tasks=("pointnav",), learned=True
-    ),
+    **{
+        n: MethodSpec(
+            n, _no_controller, auto_stop=True, privileged=False, tasks=("pointnav",), learned=True
+        )
+        for n in ("s1", "s1_random")  # s1_random: τ* = a random candidate (critic ablation)
+    },
 }
 
 

@@ -32,6 +32,7 @@ METHOD_TASKS: dict[str, tuple[str, ...]] = {
     "meanpool": ("vln",),
     "single": ("vln",),
     "s1": ("pointnav",),
+    "s1_random": ("pointnav",),
     "pathfollower": ("pointnav",),
     "orca": ("pointnav",),
     "expert": ("pointnav", "vln"),

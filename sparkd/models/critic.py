@@ -16,6 +16,12 @@ stationary candidate is always "safest" and the robot freezes); it is a function
 trajectory alone, so it never needs the goal.
 
 with margin = 0.15 m. τ* = argmax over the N_c candidates.
+
+Pedestrian motion: V depends on where the pedestrians are *going*, which one frame cannot show.
+With `CriticConfig.motion` the critic also sees the depth frame of `MOTION_GAP_S` earlier (a fifth
+image channel) and the robot's own motion since then (odometry dx, dy, dyaw as one more context
+token), so it can tell an approaching pedestrian from a receding one. Without a previous frame
+(first plan of an episode) the current depth and zero motion stand in.
 """
 
 from __future__ import annotations
@@ -35,7 +41,7 @@ from sparkd.models.checkpoint import (
     set_eval,
 )
 from sparkd.models.layers import Block
-from sparkd.models.obs import ObsEncoder, rgbd_tensor
+from sparkd.models.obs import ObsEncoder, depth_channel, rgbd_tensor
 
 
 @dataclass(frozen=True)
@@ -48,6 +54,11 @@ class CriticConfig:
     n_heads: int = 4
     mlp_ratio: float = 2.0
     traj_scale: tuple[float, float, float] = (1.5, 1.5, 1.0)
+    motion: bool = False  # previous depth frame + ego-motion input (module docstring)
+
+
+# (previous depth (B, 1, S, S) in [0, 1], ego-motion (B, 3) robot-frame dx, dy (m), dyaw (rad))
+Motion = tuple[torch.Tensor, torch.Tensor]
 
 
 def traj_features(traj: torch.Tensor, scale: tuple[float, float, float]) -> torch.Tensor:
@@ -73,7 +84,10 @@ class SafetyCriticNet(nn.Module):
     def __init__(self, cfg: CriticConfig) -> None:
         super().__init__()
         self.cfg = cfg
-        self.encoder = ObsEncoder(cfg.enc_channels, cfg.d, cfg.image_size)
+        self.encoder = ObsEncoder(
+            cfg.enc_channels, cfg.d, cfg.image_size, in_channels=5 if cfg.motion else 4
+        )
+        self.ego = nn.Linear(3, cfg.d) if cfg.motion else None
         self.traj_in = nn.Linear(7, cfg.d)
         self.pos = nn.Parameter(torch.zeros(1, cfg.horizon, cfg.d))
         self.blocks = nn.ModuleList(
@@ -84,8 +98,16 @@ class SafetyCriticNet(nn.Module):
         self.head = nn.Sequential(nn.Linear(cfg.d, cfg.d), nn.GELU(), nn.Linear(cfg.d, 1))
         nn.init.normal_(self.pos, std=0.02)
 
-    def encode(self, rgbd: torch.Tensor) -> torch.Tensor:
-        return self.ln_ctx(self.encoder(rgbd))  # (B, T_obs, d)
+    def encode(self, rgbd: torch.Tensor, motion: Motion | None = None) -> torch.Tensor:
+        """rgbd (B, 4, S, S) [+ motion] -> context tokens (B, T_obs [+1], d)."""
+        if self.ego is None:
+            return self.ln_ctx(self.encoder(rgbd))  # (B, T_obs, d)
+        if motion is None:  # no previous frame: "nothing moved"
+            motion = (rgbd[:, 3:4], torch.zeros(rgbd.shape[0], 3))
+        prev, ego = motion
+        z = self.encoder(torch.cat([rgbd, prev.expand(rgbd.shape[0], -1, -1, -1)], dim=1))
+        e = self.ego(ego.expand(rgbd.shape[0], -1) * torch.tensor([2.0, 2.0, 1.0]))  # (B, d)
+        return self.ln_ctx(torch.cat([z, e[:, None]], dim=1))  # (B, T_obs + 1, d)
 
     def score(self, z_obs: torch.Tensor, traj: torch.Tensor) -> torch.Tensor:
         """z_obs (B or 1, T_obs, d), metric traj (B, H, 3) -> scores (B,)."""
@@ -94,8 +116,10 @@ class SafetyCriticNet(nn.Module):
             x = blk(x, blk.xattn.project_kv(z_obs))
         return self.head(self.ln_f(x).mean(dim=1)).squeeze(-1)  # (B,)
 
-    def forward(self, rgbd: torch.Tensor, traj: torch.Tensor) -> torch.Tensor:
-        return self.score(self.encode(rgbd), traj)
+    def forward(
+        self, rgbd: torch.Tensor, traj: torch.Tensor, motion: Motion | None = None
+    ) -> torch.Tensor:
+        return self.score(self.encode(rgbd, motion), traj)
 
 
 class SafetyCritic:
@@ -119,15 +143,39 @@ class SafetyCritic:
     def save(self, path: str, train_meta: dict[str, object] | None = None) -> None:
         save_checkpoint(path, self.net, self.cfg, train_meta=train_meta)
 
-    @torch.inference_mode()
-    def score_tensor(self, rgbd: torch.Tensor, candidates: torch.Tensor) -> torch.Tensor:
-        return self.net.score(self.net.encode(rgbd), candidates)  # (Nc,)
+    @property
+    def uses_motion(self) -> bool:
+        return self.cfg.motion
 
-    def score(self, rgb: np.ndarray, depth: np.ndarray, candidates: np.ndarray) -> np.ndarray:
-        """rgb uint8 (h,w,3), depth (h,w) m, candidates (Nc,H,3) robot frame -> (Nc,) float32."""
+    def motion_tensor(self, prev_depth: np.ndarray | None, ego: np.ndarray | None) -> Motion | None:
+        """Numpy previous depth (h,w) m and ego-motion (3,) -> the network's motion input."""
+        if not self.cfg.motion or prev_depth is None or ego is None:
+            return None
+        e = torch.from_numpy(np.asarray(ego, dtype=np.float32).reshape(1, 3))
+        return depth_channel(prev_depth, self.cfg.image_size), e
+
+    @torch.inference_mode()
+    def score_tensor(
+        self, rgbd: torch.Tensor, candidates: torch.Tensor, motion: Motion | None = None
+    ) -> torch.Tensor:
+        return self.net.score(self.net.encode(rgbd, motion), candidates)  # (Nc,)
+
+    def score(
+        self,
+        rgb: np.ndarray,
+        depth: np.ndarray,
+        candidates: np.ndarray,
+        prev_depth: np.ndarray | None = None,
+        ego: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """rgb uint8 (h,w,3), depth (h,w) m, candidates (Nc,H,3) robot frame -> (Nc,) float32.
+
+        `prev_depth` (h,w) m of `MOTION_GAP_S` ago and `ego` = `obs.ego_motion(now, then)` feed a
+        motion-aware critic (ignored by one without `motion`)."""
         rgbd = rgbd_tensor(rgb, depth, self.cfg.image_size)
         cands = torch.from_numpy(np.array(candidates, dtype=np.float32))
-        return self.score_tensor(rgbd, cands).numpy().astype(np.float32)
+        motion = self.motion_tensor(prev_depth, ego)
+        return self.score_tensor(rgbd, cands, motion).numpy().astype(np.float32)
 
 
 def safety_value(

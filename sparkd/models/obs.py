@@ -52,13 +52,17 @@ def goal_features(xy: np.ndarray | torch.Tensor) -> torch.Tensor:
 class ObsEncoder(torch.nn.Module):
     """Small CNN: RGB-D (B, 4, S, S) -> spatial tokens z_obs (B, (S/16)^2, d).
 
+    `in_channels` > 4 appends further image channels (the critic's previous depth frame).
+
     Four stride-2 stages (S=64 -> 4x4 = 16 tokens), a learned position embedding per token.
     """
 
-    def __init__(self, channels: tuple[int, ...], d: int, image_size: int = 64) -> None:
+    def __init__(
+        self, channels: tuple[int, ...], d: int, image_size: int = 64, in_channels: int = 4
+    ) -> None:
         super().__init__()
         layers: list[torch.nn.Module] = []
-        c_in = 4
+        c_in = in_channels
         for i, c in enumerate(channels):
             k = 5 if i == 0 else 3
             layers += [torch.nn.Conv2d(c_in, c, k, stride=2, padding=k // 2), torch.nn.GELU()]
@@ -76,3 +80,60 @@ class ObsEncoder(torch.nn.Module):
         f = self.net(x)  # (B, C, s, s)
         f = f.flatten(2).transpose(1, 2)  # (B, s*s, C)
         return self.ln(self.proj(f) + self.pos)  # (B, T_obs, d)
+
+
+MOTION_GAP_S = 0.5  # age of the previous frame the motion-aware critic compares with
+
+
+def ego_motion(pose_now: np.ndarray, pose_prev: np.ndarray) -> np.ndarray:
+    """Where the robot was `pose_prev` (world x, y, yaw) seen from `pose_now`: (..., 3) robot-frame
+    dx, dy, dyaw — odometry, so the critic can tell its own motion from the pedestrians'."""
+    now = np.asarray(pose_now, dtype=np.float64)
+    prev = np.asarray(pose_prev, dtype=np.float64)
+    d = prev[..., :2] - now[..., :2]
+    c, s = np.cos(now[..., 2]), np.sin(now[..., 2])
+    dyaw = np.angle(np.exp(1j * (prev[..., 2] - now[..., 2])))
+    return np.stack([c * d[..., 0] + s * d[..., 1], -s * d[..., 0] + c * d[..., 1], dyaw], -1)
+
+
+def depth_channel(depth: np.ndarray, size: int = 64) -> torch.Tensor:
+    """float (h,w) or (B,h,w) depth (m) -> (B, 1, size, size) in [0, 1], as in `rgbd_tensor`."""
+    d = torch.from_numpy(np.array(depth, dtype=np.float32, order="C"))
+    if d.ndim == 2:
+        d = d[None]
+    x = (torch.nan_to_num(d, nan=DEPTH_SCALE_M).clamp(0.0, DEPTH_SCALE_M) / DEPTH_SCALE_M)[:, None]
+    if x.shape[-2:] != (size, size):
+        x = F.interpolate(x, size=(size, size), mode="bilinear", align_corners=False)
+    return x
+
+
+class MotionHistory:
+    """Recent (time, depth, pose) observations; `previous(t)` = the newest one at least
+    `MOTION_GAP_S` old as (depth, ego-motion), or (None, None) before there is one.
+
+    Times are the caller's clock (sim or wall seconds); `reset()` at an episode boundary."""
+
+    def __init__(self, gap_s: float = MOTION_GAP_S, keep: int = 64) -> None:
+        self.gap_s = gap_s
+        self.keep = keep
+        self._items: list[tuple[float, np.ndarray, np.ndarray]] = []
+
+    def reset(self) -> None:
+        self._items.clear()
+
+    def push(self, t: float, depth: np.ndarray, pose: np.ndarray) -> None:
+        if self._items and t < self._items[-1][0]:
+            self._items.clear()  # time went backwards: a new episode or clock
+        self._items.append((float(t), np.asarray(depth), np.asarray(pose, dtype=np.float64)))
+        if len(self._items) > self.keep:
+            del self._items[: len(self._items) - self.keep]
+
+    def previous(
+        self, t: float, pose_now: np.ndarray
+    ) -> tuple[np.ndarray | None, np.ndarray | None]:
+        cutoff = float(t) - self.gap_s + 1e-6
+        old = [item for item in self._items if item[0] <= cutoff]
+        if not old:
+            return None, None
+        _, depth, pose = old[-1]
+        return depth, ego_motion(pose_now, pose).astype(np.float32)

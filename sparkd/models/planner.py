@@ -47,6 +47,7 @@ class PlannerConfig:
     traj_scale: tuple[float, float, float] = (1.5, 1.5, 1.0)  # x, y (m), yaw (rad)
     critic_rule: str = "argmax"  # select="critic": "argmax" (eq. 18) or "filter", see FlowPlanner
     safe_threshold: float = -1.0  # "filter": critic scores below this are vetoed
+    keep_fraction: float = 1.0  # "filter": also veto all but this best-scored share
 
 
 @dataclass(frozen=True)
@@ -196,6 +197,7 @@ class FlowPlanner:
         # the best) are dropped and τ* is the planner's own consensus (medoid) of the rest.
         self.critic_rule = net.cfg.critic_rule
         self.safe_threshold = net.cfg.safe_threshold
+        self.keep_fraction = net.cfg.keep_fraction
 
     @classmethod
     def load(cls, path: str | None = None, critic_path: str | None = None) -> FlowPlanner:
@@ -233,8 +235,12 @@ class FlowPlanner:
 
     def _filter_select(self, cands: torch.Tensor, scores: torch.Tensor) -> int:
         """Critic veto + planner consensus: the medoid (least mean waypoint distance to all
-        candidates) among the candidates the critic deems safe."""
+        candidates) among the candidates the critic deems safe (score ≥ `safe_threshold` and,
+        with `keep_fraction` < 1, among that share of the best-scored)."""
         keep = scores >= self.safe_threshold
+        if self.keep_fraction < 1.0:
+            n_keep = max(1, round(self.keep_fraction * scores.shape[0]))
+            keep = keep & (scores >= torch.topk(scores, n_keep).values[-1])
         if not bool(keep.any()):
             keep = scores >= scores.max()
         flat = cands[..., :2].reshape(cands.shape[0], -1)  # (Nc, 2H)
@@ -253,8 +259,13 @@ class FlowPlanner:
         seed: int = 0,
         select: Literal["critic", "random"] = "critic",
         noise_scale: float | None = None,
+        prev_depth: np.ndarray | None = None,
+        ego: np.ndarray | None = None,
     ) -> PlanResult:
-        """rgb uint8 (h,w,3), depth (h,w) m, goal -> τ* (H,3), candidates (Nc,H,3), scores (Nc,)."""
+        """rgb uint8 (h,w,3), depth (h,w) m, goal -> τ* (H,3), candidates (Nc,H,3), scores (Nc,).
+
+        `prev_depth` / `ego`: the motion-aware critic's previous frame and odometry (see
+        `sparkd.models.critic`); ignored when the critic has no motion input."""
         rgbd = rgbd_tensor(rgb, depth, self.cfg.image_size)  # (1, 4, S, S)
         z_obs = self.net.encoder(rgbd)  # (1, T_obs, d), once per plan
         ctx_kv = self.net.context_kv(z_obs, self._goal(goal))
@@ -262,7 +273,8 @@ class FlowPlanner:
         scale = self.noise_scale if noise_scale is None else noise_scale
         cands = self.net.sample(ctx_kv, n_candidates, steps, gen, scale)  # (Nc, H, 3)
         if self.critic is not None:
-            scores = self.critic.score_tensor(rgbd, cands)  # (Nc,)
+            motion = self.critic.motion_tensor(prev_depth, ego)
+            scores = self.critic.score_tensor(rgbd, cands, motion)  # (Nc,)
         else:
             scores = torch.zeros(n_candidates)
         if select == "critic" and self.critic_rule == "filter":

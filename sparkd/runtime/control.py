@@ -31,7 +31,7 @@ class EpisodeControl(BaseModel):
     episode_id: str = Field(default="", max_length=128)
     active: bool = False
     task: Literal["pointnav", "vln"] = "vln"
-    method: Literal["stream", "wta", "meanpool", "single", "s1"] = "stream"
+    method: Literal["stream", "wta", "meanpool", "single", "s1", "s1_random"] = "stream"
     latency: str = Field(default="zero", max_length=64)
     goal: tuple[float, float] | None = None  # world frame, PointNav only
 

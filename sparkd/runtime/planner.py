@@ -26,6 +26,9 @@ from sparkd.clock import LatencyModel, WallClock
 from sparkd.runtime.component import Component, run_component
 from sparkd.wire import BridgeSlots, Obs, PlanTraj
 
+# methods that plan with the episode's point goal; `s1_random` is the no-critic ablation of
+# `s1` (τ* = a random candidate), so the critic's effect is measured on the same episodes.
+POINT_METHODS = ("s1", "s1_random")
 log = logging.getLogger(__name__)
 
 NAME = "planner"
@@ -113,6 +116,7 @@ def _robot_frame(pose: np.ndarray, goal_xy: tuple[float, float]) -> np.ndarray:
 def main(comp: Component) -> None:
     import torch
 
+    from sparkd.models.obs import MotionHistory
     from sparkd.models.planner import FlowPlanner, PointGoal, SlotGoal
 
     torch.manual_seed(0)  # a model without a shipped checkpoint is the same random one everywhere
@@ -147,6 +151,7 @@ def main(comp: Component) -> None:
     seed = 0
     seed_episode: str | None = None
     phase_episode: str | None = None
+    history = MotionHistory()  # the motion-aware critic's previous frame (per episode)
     for now in comp.ticks(period):
         while pending and pending[0].available <= now + 1e-9:
             pub.put(pending.popleft())
@@ -156,6 +161,7 @@ def main(comp: Component) -> None:
             # plan times do not depend on the clock's history (benchmark workers run many).
             phase_episode = obs.episode_id
             next_plan = now
+            history.reset()
         if now + 1e-9 < next_plan:
             continue
         next_plan = now + period if next_plan < 0 else max(next_plan + period, now)
@@ -173,7 +179,7 @@ def main(comp: Component) -> None:
         goal: Any = None
         fallback = False
         slot_cycle, slot_k, slot_age = -1, -1, 0.0
-        if ctl.method == "s1" and ctl.goal is not None:
+        if ctl.method in POINT_METHODS and ctl.goal is not None:
             goal = PointGoal(_robot_frame(obs.pose, ctl.goal))
         else:
             got = slots.read(now)
@@ -191,16 +197,22 @@ def main(comp: Component) -> None:
             # A `#suffix` only tells repeated runs of one episode apart: same seeds.
             seed_episode = ctl.episode_id
             seed = zlib.crc32(ctl.episode_id.split("#")[0].encode()) & 0x7FFFFFFF
+        depth = np.asarray(obs.depth, dtype=np.float32)
+        prev_depth, ego = history.previous(float(obs.stamp), np.asarray(obs.pose))
+        history.push(float(obs.stamp), depth, np.asarray(obs.pose))
         t0 = wall.now()
         seed += 1
         try:
             res = planner.plan(
                 np.asarray(obs.rgb),
-                np.asarray(obs.depth, dtype=np.float32),
+                depth,
                 goal,
                 n_candidates=n_cand,
                 steps=steps,
                 seed=seed,
+                select="random" if ctl.method == "s1_random" else "critic",
+                prev_depth=prev_depth,
+                ego=ego,
             )
         except ValueError as e:  # e.g. slots of another shape than this planner's
             log.error("plan failed: %s", e)

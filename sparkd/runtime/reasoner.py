@@ -144,7 +144,7 @@ class Reasoner:
             return
         assert self.comp.control is not None
         ctl = self.comp.control.latest
-        if ctl.method == "s1":
+        if ctl.method in ("s1", "s1_random"):
             return
         instr = self.instr.latest()
         if obs is None or instr is None or not self.frames:

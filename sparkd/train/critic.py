@@ -3,7 +3,10 @@
 Targets come from `sparkd.train.data` (`cand`, `value`: `sparkd.models.critic.safety_value` on the
 world's ESDF and constant-velocity pedestrians). Loss = MSE + a pairwise ranking term inside each
 sample (what matters at run time is the argmax over one observation's candidates).
-Augmentation: left-right mirroring.
+Augmentation: left-right mirroring. A motion-aware critic (`CriticConfig(motion=True)`) also gets
+each sample's previous sample of the same episode (0.5 s earlier, `RECORD_EVERY` ticks) as its
+previous depth frame and the odometry between the two (the sample itself, with zero motion, at an
+episode's first sample).
 """
 
 from __future__ import annotations
@@ -16,32 +19,51 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from sparkd.models.critic import CriticConfig, SafetyCritic, SafetyCriticNet
-from sparkd.models.obs import rgbd_tensor
+from sparkd.models.critic import CriticConfig, Motion, SafetyCritic, SafetyCriticNet
+from sparkd.models.obs import depth_channel, ego_motion, rgbd_tensor
 from sparkd.train.common import fit, metadata, setup
 
 log = logging.getLogger(__name__)
 
 
+def previous_index(data: dict[str, np.ndarray]) -> np.ndarray:
+    """(S,) index of each sample's predecessor 0.5 s earlier in its episode (itself if none)."""
+    from sparkd.train.data import RECORD_EVERY, history_index
+
+    prev = history_index(data["episode"], 2)[:, 0]
+    ok = data["t"] - data["t"][prev] == RECORD_EVERY
+    return np.where(ok, prev, np.arange(len(prev)))
+
+
 def critic_batch(
-    data: dict[str, np.ndarray], idx: np.ndarray, flip: np.ndarray
-) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+    data: dict[str, np.ndarray], idx: np.ndarray, flip: np.ndarray, motion: bool = False
+) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, Motion | None]:
     rgbd = rgbd_tensor(data["rgb"][idx], data["depth"][idx].astype(np.float32))
     cand = torch.as_tensor(data["cand"][idx].astype(np.float32))  # (B, M, H, 3)
     value = torch.as_tensor(data["value"][idx])  # (B, M)
     f = torch.as_tensor(flip)
     rgbd = torch.where(f[:, None, None, None], rgbd.flip(-1), rgbd)
     cand = torch.where(f[:, None, None, None], cand * torch.tensor([1.0, -1.0, -1.0]), cand)
-    return rgbd, cand, value
+    mot: Motion | None = None
+    if motion:
+        prev = data["prev"][idx]
+        depth = depth_channel(data["depth"][prev].astype(np.float32))  # (B, 1, S, S)
+        ego = torch.as_tensor(
+            ego_motion(data["pose"][idx], data["pose"][prev]), dtype=torch.float32
+        )
+        depth = torch.where(f[:, None, None, None], depth.flip(-1), depth)
+        ego = torch.where(f[:, None], ego * torch.tensor([1.0, -1.0, -1.0]), ego)
+        mot = (depth, ego)
+    return rgbd, cand, value, mot
 
 
 def critic_loss(
     net: SafetyCriticNet, data: dict[str, np.ndarray], rng: np.random.Generator, batch: int
 ) -> torch.Tensor:
     idx = rng.integers(len(data["value"]), size=batch)
-    rgbd, cand, value = critic_batch(data, idx, rng.random(batch) < 0.5)
+    rgbd, cand, value, motion = critic_batch(data, idx, rng.random(batch) < 0.5, net.cfg.motion)
     b, m = value.shape
-    z = net.encode(rgbd)  # (B, T, d)
+    z = net.encode(rgbd, motion)  # (B, T, d)
     z = z[:, None].expand(-1, m, -1, -1).reshape(b * m, *z.shape[1:])
     pred = net.score(z, cand.reshape(b * m, *cand.shape[2:])).view(b, m)  # (B, M)
     mse = F.mse_loss(pred, value)
@@ -57,10 +79,10 @@ def selection_quality(
 ) -> dict[str, float]:
     """On held-out samples: mean target value of the argmax pick vs a random pick vs the best."""
     idx = np.arange(min(n, len(data["value"])))
-    rgbd, cand, value = critic_batch(data, idx, np.zeros(len(idx), bool))
+    rgbd, cand, value, motion = critic_batch(data, idx, np.zeros(len(idx), bool), net.cfg.motion)
     b, m = value.shape
     with torch.inference_mode():
-        z = net.encode(rgbd)
+        z = net.encode(rgbd, motion)
         z = z[:, None].expand(-1, m, -1, -1).reshape(b * m, *z.shape[1:])
         pred = net.score(z, cand.reshape(b * m, *cand.shape[2:])).view(b, m)
     pick = value[torch.arange(b), pred.argmax(1)]
@@ -96,6 +118,10 @@ def train_critic(
         net.requires_grad_(True)
     else:
         net = SafetyCriticNet(cfg or CriticConfig())
+    if net.cfg.motion:
+        data = {**data, "prev": previous_index(data)}
+        if val is not None:
+            val = {**val, "prev": previous_index(val)}
     stats = fit(
         {"critic": net},
         lambda _s: critic_loss(net, data, rng, batch),

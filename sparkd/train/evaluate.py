@@ -45,12 +45,14 @@ def _result(world: Any) -> EpisodeResult:
 def run_pointnav(
     spec: Any, planner: FlowPlanner | None, select: str = "critic", controller: str | None = None
 ) -> EpisodeResult:
+    from sparkd.models.obs import MotionHistory
     from sparkd.sim.controllers import make_controller
     from sparkd.sim.robot import world_to_robot
     from sparkd.sim.world import World
 
     world = World(spec)
     ctrl = make_controller(controller, world) if controller else None
+    history = MotionHistory()
     tick = 0
     traj = None
     while not world.done:
@@ -64,7 +66,17 @@ def run_pointnav(
                     world.stop()
                     break
                 obs = world.observe()
-                traj = planner.plan(obs.rgb, obs.depth, PointGoal(g), seed=tick, select=select).traj  # type: ignore[arg-type]
+                prev_depth, ego = history.previous(world.time, world.pose)
+                history.push(world.time, obs.depth, world.pose)
+                traj = planner.plan(
+                    obs.rgb,
+                    obs.depth,
+                    PointGoal(g),
+                    seed=tick,
+                    select=select,  # type: ignore[arg-type]
+                    prev_depth=prev_depth,
+                    ego=ego,
+                ).traj
         world.step(traj)
         tick += 1
     return _result(world)

@@ -76,6 +76,11 @@ def test_filter_rule_vetoes_unsafe_and_takes_the_consensus(planner: FlowPlanner)
     )  # only 0 and 4 are safe: 0 is nearer the rest
     assert planner._filter_select(cands, scores) == 0
     assert planner._filter_select(cands, torch.full((5,), -3.0) + torch.arange(5.0) * 0.1) == 4
+    # keep_fraction: only the best-scored share survives the veto, then the consensus decides
+    planner.keep_fraction = 0.4  # 2 of 5: candidates 0 (3.0) and 4 (2.0)
+    assert planner._filter_select(cands, torch.tensor([3.0, 0.0, 0.0, 0.0, 2.0])) == 0
+    assert planner._filter_select(cands, torch.tensor([0.0, 3.0, 0.5, 2.0, 0.0])) in (1, 3)
+    planner.keep_fraction = 1.0
     planner.critic_rule = "filter"
     rgb, depth = obs()
     res = planner.plan(rgb, depth, None, n_candidates=8, seed=2)
