@@ -55,6 +55,9 @@ class CriticConfig:
     mlp_ratio: float = 2.0
     traj_scale: tuple[float, float, float] = (1.5, 1.5, 1.0)
     motion: bool = False  # previous depth frame + ego-motion input (module docstring)
+    # the trajectory-only terms of V (smoothness, motion bonus) are computed exactly and added to
+    # the network's output, which then learns only the observation-dependent safety part
+    analytic_traj_terms: bool = False
 
 
 # (previous depth (B, 1, S, S) in [0, 1], ego-motion (B, 3) robot-frame dx, dy (m), dyaw (rad))
@@ -111,6 +114,13 @@ class SafetyCriticNet(nn.Module):
 
     def score(self, z_obs: torch.Tensor, traj: torch.Tensor) -> torch.Tensor:
         """z_obs (B or 1, T_obs, d), metric traj (B, H, 3) -> scores (B,)."""
+        learned = self.learned_score(z_obs, traj)
+        if self.cfg.analytic_traj_terms:
+            return learned + trajectory_terms(traj)
+        return learned
+
+    def learned_score(self, z_obs: torch.Tensor, traj: torch.Tensor) -> torch.Tensor:
+        """The network's own output (without the analytic trajectory terms): (B,)."""
         x = self.traj_in(traj_features(traj, self.cfg.traj_scale)) + self.pos  # (B, H, d)
         for blk in self.blocks:
             x = blk(x, blk.xattn.project_kv(z_obs))
@@ -205,6 +215,17 @@ def safety_value(
     dyaw = np.abs(np.angle(np.exp(1j * np.diff(traj_world[:, :, 2], axis=1)))).mean(axis=1)
     value = -5.0 * unsafe + 0.5 * progress - 0.05 * accel - 0.2 * dyaw
     return (value + motion_bonus(traj_world[:, :, :2] - start[:, :, :2][:, :1])).astype(np.float32)
+
+
+def trajectory_terms(traj: torch.Tensor, dt: float = 0.25) -> torch.Tensor:
+    """The terms of `safety_value` that depend on the robot-frame trajectory alone (start = the
+    origin): -0.05 · mean |Δ²p| / dt² - 0.2 · mean |Δyaw| + `motion_bonus`. (B, H, 3) -> (B,)."""
+    xy = torch.cat([torch.zeros_like(traj[:, :1, :2]), traj[..., :2]], dim=1)  # (B, H+1, 2)
+    accel = torch.diff(xy, n=2, dim=1).norm(dim=-1).mean(dim=1) / dt**2
+    dyaw = torch.diff(traj[..., 2], dim=1)
+    dyaw = torch.atan2(torch.sin(dyaw), torch.cos(dyaw)).abs().mean(dim=1)
+    length = torch.diff(xy, dim=1).norm(dim=-1).sum(dim=1)
+    return -0.05 * accel - 0.2 * dyaw + 0.4 * length.clamp(max=3.0)
 
 
 def motion_bonus(xy: np.ndarray) -> np.ndarray:

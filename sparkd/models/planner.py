@@ -45,9 +45,11 @@ class PlannerConfig:
     mlp_ratio: float = 2.0
     goal_dim: int = 6  # goal_features() width
     traj_scale: tuple[float, float, float] = (1.5, 1.5, 1.0)  # x, y (m), yaw (rad)
-    critic_rule: str = "argmax"  # select="critic": "argmax" (eq. 18) or "filter", see FlowPlanner
+    # select="critic": "argmax" (eq. 18), "filter" or "mode", see FlowPlanner
+    critic_rule: str = "argmax"
     safe_threshold: float = -1.0  # "filter": critic scores below this are vetoed
-    keep_fraction: float = 1.0  # "filter": also veto all but this best-scored share
+    # "filter": also veto all but this best-scored share; "mode": the share nearest the mode
+    keep_fraction: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -194,7 +196,9 @@ class FlowPlanner:
         self.noise_scale = 1.0  # sampling temperature of the prior, see FlowPlannerNet.sample
         # select="critic" rule: "argmax" = τ* = argmax of the critic (eq. 18); "filter" = the
         # critic only vetoes: candidates scoring below `safe_threshold` (or, if all do, all but
-        # the best) are dropped and τ* is the planner's own consensus (medoid) of the rest.
+        # the best) are dropped and τ* is the planner's own consensus (medoid) of the rest;
+        # "mode" = the other way round: the planner's `keep_fraction` of candidates nearest its
+        # mode are kept and the critic picks the best of those.
         self.critic_rule = net.cfg.critic_rule
         self.safe_threshold = net.cfg.safe_threshold
         self.keep_fraction = net.cfg.keep_fraction
@@ -232,6 +236,16 @@ class FlowPlanner:
         else:
             raise TypeError(f"unsupported goal {goal!r}")
         return tok[None]  # (1, T_g, d)
+
+    def _mode_select(self, cands: torch.Tensor, scores: torch.Tensor) -> int:
+        """Planner consensus first, critic second: among the `keep_fraction` of candidates
+        nearest the planner's own mode (least mean waypoint distance to the others), the one the
+        critic scores best."""
+        flat = cands[..., :2].reshape(cands.shape[0], -1)  # (Nc, 2H)
+        dist = torch.cdist(flat, flat).mean(dim=1)  # (Nc,)
+        n_keep = max(1, round(self.keep_fraction * cands.shape[0]))
+        near = torch.topk(-dist, n_keep).indices
+        return int(near[torch.argmax(scores[near])])
 
     def _filter_select(self, cands: torch.Tensor, scores: torch.Tensor) -> int:
         """Critic veto + planner consensus: the medoid (least mean waypoint distance to all
@@ -279,6 +293,8 @@ class FlowPlanner:
             scores = torch.zeros(n_candidates)
         if select == "critic" and self.critic_rule == "filter":
             index = self._filter_select(cands, scores)
+        elif select == "critic" and self.critic_rule == "mode":
+            index = self._mode_select(cands, scores)
         elif select == "critic":
             index = int(torch.argmax(scores))
         elif select == "random":

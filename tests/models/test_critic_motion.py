@@ -105,3 +105,32 @@ def test_planner_passes_motion_to_the_critic() -> None:
     )
     assert np.array_equal(plain.candidates, moved.candidates)  # same samples...
     assert not np.allclose(plain.scores, moved.scores)  # ...scored with the motion input
+
+
+def test_trajectory_terms_are_the_obstacle_free_safety_value() -> None:
+    from sparkd.models.critic import SafetyCriticNet, safety_value, trajectory_terms
+
+    rng = np.random.default_rng(0)
+    ts = np.linspace(0.25, 3.0, 12)
+    trajs = np.stack(
+        [
+            np.stack([ts * v, np.sin(ts) * w, np.arctan(w * np.cos(ts))], -1)
+            for v, w in rng.uniform(0, 1, (6, 2))
+        ]
+    ).astype(np.float32)
+    far = np.full(trajs.shape[:2], 100.0)  # no wall near, no pedestrian: only the trajectory terms
+    expected = safety_value(trajs, far, np.zeros((0, 4)), np.zeros(2))
+    got = trajectory_terms(torch.as_tensor(trajs)).numpy()
+    np.testing.assert_allclose(got, expected, atol=1e-5)
+    assert got.std() > 0.05  # the terms really vary between these trajectories
+
+    torch.manual_seed(0)
+    cfg = CriticConfig(
+        d=16, enc_channels=(4, 4, 8, 16), n_layers=1, n_heads=2, analytic_traj_terms=True
+    )
+    net = SafetyCriticNet(cfg).eval()
+    z = net.encode(torch.rand(1, 4, 64, 64)).expand(6, -1, -1)
+    with torch.no_grad():
+        total = net.score(z, torch.as_tensor(trajs))
+        learned = net.learned_score(z, torch.as_tensor(trajs))
+    np.testing.assert_allclose(total.numpy(), learned.numpy() + got, atol=1e-5)

@@ -89,6 +89,24 @@ def test_filter_rule_vetoes_unsafe_and_takes_the_consensus(planner: FlowPlanner)
     )
 
 
+def test_mode_rule_lets_the_critic_choose_only_near_the_planners_mode(
+    planner: FlowPlanner,
+) -> None:
+    cands = torch.zeros(5, 12, 3)
+    cands[:, :, 0] = torch.tensor([1.0, 1.1, 1.2, 4.0, 5.0])[:, None]  # mode near 1.1
+    scores = torch.tensor([0.0, 1.0, 2.0, 9.0, 8.0])  # the outliers score best
+    planner.keep_fraction = 0.6  # 3 of 5 nearest the mode: 0, 1, 2
+    assert planner._mode_select(cands, scores) == 2
+    planner.keep_fraction = 1.0  # everything kept: the critic's argmax
+    assert planner._mode_select(cands, scores) == 3
+    planner.critic_rule, planner.keep_fraction = "mode", 0.5
+    rgb, depth = obs()
+    res = planner.plan(rgb, depth, None, n_candidates=8, seed=2)
+    assert res.index == planner._mode_select(
+        torch.as_tensor(res.candidates), torch.as_tensor(res.scores)
+    )
+
+
 def test_plan_is_deterministic_per_seed(planner: FlowPlanner) -> None:
     rgb, depth = obs()
     a = planner.plan(rgb, depth, None, seed=5).candidates
