@@ -12,8 +12,13 @@ ray's) — that is process plumbing, not sparkd's wire, which stays msgpack.
 
 from __future__ import annotations
 
+import contextlib
+import ctypes
 import logging
 import multiprocessing as mp
+import os
+import signal
+import sys
 from collections.abc import Callable, Iterable, Iterator
 from typing import Any, Literal, TypeVar
 
@@ -59,13 +64,25 @@ def map_jobs(
     return _map_local(fn, job_list, workers)
 
 
+def _die_with_parent(parent: int) -> None:
+    """Pool worker initializer: SIGTERM this worker when the benchmark process dies, however it
+    dies (Linux PR_SET_PDEATHSIG; the worker's own components follow it the same way), and exit
+    now if it is already gone. Without it a killed `sparkd bench` left its workers running."""
+    if sys.platform.startswith("linux"):
+        with contextlib.suppress(OSError, AttributeError):
+            ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM, 0, 0, 0)  # PDEATHSIG
+    if os.getppid() != parent:
+        os._exit(0)
+
+
 def _map_local(fn: Callable[[J], R], jobs: list[J], workers: int) -> Iterator[R]:
     if workers <= 1 or len(jobs) <= 1:
         for job in jobs:
             yield fn(job)
         return
     # spawn, not fork: workers start clean (no inherited zenoh sessions, threads or torch state).
-    with mp.get_context("spawn").Pool(min(workers, len(jobs))) as pool:
+    ctx = mp.get_context("spawn")
+    with ctx.Pool(min(workers, len(jobs)), _die_with_parent, (os.getpid(),)) as pool:
         yield from pool.imap_unordered(fn, jobs)
 
 

@@ -117,3 +117,39 @@ def test_ray_local_cluster_matches_local() -> None:
     finally:
         ray.shutdown()
     assert not ray.is_initialized()
+
+
+def test_pool_workers_die_with_a_killed_benchmark() -> None:
+    """A `sparkd bench` killed mid-run (here SIGKILL, no cleanup at all) takes its workers along."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    import psutil
+
+    code = (
+        "import time\n"
+        "from sparkd.bench.executors import map_jobs\n"
+        "for _ in map_jobs(time.sleep, [60.0] * 4, workers=2):\n"
+        "    pass\n"
+    )
+    proc = subprocess.Popen([sys.executable, "-c", code])
+    try:
+        parent = psutil.Process(proc.pid)
+        deadline = time.monotonic() + 60.0
+        workers: list[psutil.Process] = []
+        while time.monotonic() < deadline and len(workers) < 2:
+            time.sleep(0.2)
+            workers = [
+                c for c in parent.children() if "spawn_main" in " ".join(c.cmdline()) and
+                "resource_tracker" not in " ".join(c.cmdline())
+            ]  # fmt: skip
+        assert len(workers) == 2, "the pool never started"
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(10)
+        _, alive = psutil.wait_procs(workers, timeout=10.0)
+        assert not alive, f"workers outlived the benchmark: {[p.pid for p in alive]}"
+    finally:
+        if proc.poll() is None:
+            proc.kill()
