@@ -154,7 +154,11 @@ def lang_loss(
     intent_w: float = 0.0,
     contrast_w: float = 0.0,
     margin: float = 0.2,
+    partner: np.ndarray | None = None,
 ) -> torch.Tensor:
+    """`partner` (S,): index of the sample with the same observation and another instruction
+    (instruction-contrastive pairs, -1 = none); where set, the hinge uses the partner's slots
+    (same prefix length, clipped to its answer) instead of a random other sample's."""
     idx = rng.integers(len(lengths), size=batch)
     k = np.minimum(rng.integers(1, lengths[idx] + 1), lengths[idx])  # random prefix lengths
     kmax = int(k.max())
@@ -167,7 +171,19 @@ def lang_loss(
         # another sample's slots; the hinge only where its expert trajectory differs (> 0.5 m)
         perm = torch.as_tensor(np.roll(np.arange(batch), 1 + int(rng.integers(batch - 1 or 1))))
         far = (traj[:, -1, :2] - traj[perm, -1, :2]).norm(dim=-1) > 0.5
-        own, other = per_sample_flow_loss(planner, rgbd, traj, [slots, slots[perm]])
+        other_slots = slots[perm]
+        if partner is not None:
+            pidx = partner[idx]
+            has = pidx >= 0
+            if has.any():
+                pi = np.where(has, pidx, idx)
+                kp = np.maximum(np.minimum(k, lengths[pi]), 1)
+                hp = torch.as_tensor(hidden[pi, : int(kp.max())].astype(np.float32))
+                slots_p = bridge(hp, torch.as_tensor(kp))
+                h_t = torch.as_tensor(has)
+                other_slots = torch.where(h_t[:, None, None], slots_p, other_slots)
+                far = far | h_t
+        own, other = per_sample_flow_loss(planner, rgbd, traj, [slots, other_slots])
         hinge = torch.relu(margin + own - other) * far.float()
         loss = own.mean() + contrast_w * hinge.sum() / far.float().sum().clamp(min=1.0)
     if head is not None and intent_w > 0.0 and labels is not None:
@@ -198,9 +214,11 @@ def train_bridge(
     intent_w: float = 0.5,
     contrast_w: float = 0.5,
     init_bridge: str | None = None,
+    partner: np.ndarray | None = None,
 ) -> dict[str, Any]:
     """`intent_w` / `contrast_w`: weights of the intent probe and the instruction-contrastive
-    hinge (0 = the plain language loss); `init_bridge`: a bridge checkpoint to start from."""
+    hinge (0 = the plain language loss); `init_bridge`: a bridge checkpoint to start from;
+    `partner`: pair partner of each sample for the hinge (see `lang_loss`; None = random)."""
     rng = setup(seed)
     cfg = BridgeConfig(
         hidden_dim=hidden.shape[-1],
@@ -238,6 +256,7 @@ def train_bridge(
             labels=labels,
             intent_w=intent_w,
             contrast_w=contrast_w,
+            partner=partner,
         )
         if not train_planner:
             return lang
@@ -265,6 +284,7 @@ def train_bridge(
         intent_w=intent_w,
         contrast_w=contrast_w,
         init_bridge=init_bridge,
+        paired=partner is not None,
         samples=len(lengths),
         data=data_meta,
         **stats,

@@ -156,6 +156,29 @@ def direction_check(
     return {"pairs_x2": total, "toward_target_pct": 100.0 * hits / max(1, total)}
 
 
+def visible_direction_check(
+    pairs: dict[str, np.ndarray], reasoner: VlmReasoner, bridge: LatentBridge, planner: FlowPlanner
+) -> dict[str, float]:
+    """Instruction sensitivity where it is observable: `pairs` from
+    `sparkd.train.contrast.generate_pairs` (same pose, both objects in view, different labels,
+    > 40° apart; rows 2p, 2p+1 name one each). τ* counts as right when its heading is closer to
+    the named object's bearing than to the other's. (`direction_check` also uses objects out of
+    view, where no egocentric model can know the side.)"""
+    n = len(pairs["t"]) // 2
+    hits = 0
+    for m in range(2 * n):
+        other = m + 1 if m % 2 == 0 else m - 1
+        frames = np.repeat(pairs["rgb"][m][None], reasoner.cfg.n_frames, 0)
+        hidden = np.stack(
+            [s.hidden for s in reasoner.generate(frames, str(pairs["instruction"][m]))]
+        )
+        depth = pairs["depth"][m].astype(np.float32)
+        h = _heading(planner.plan(pairs["rgb"][m], depth, SlotGoal(bridge(hidden)), seed=0).traj)
+        b_own, b_other = float(pairs["bearing"][m]), float(pairs["bearing"][other])
+        hits += abs(_wrap(h - b_own)) < abs(_wrap(h - b_other))
+    return {"pairs": n, "toward_target_pct": 100.0 * hits / max(1, 2 * n)}
+
+
 def _wrap(a: float) -> float:
     return (a + math.pi) % (2 * math.pi) - math.pi
 

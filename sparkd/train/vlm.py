@@ -73,6 +73,70 @@ def build_tokenizer(instructions: np.ndarray, answers: np.ndarray) -> WordTokeni
     return WordTokenizer.build(texts)
 
 
+def concat_samples(a: dict[str, np.ndarray], b: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """The keys both sample sets share (per-sample arrays only), b after a; b's episode ids are
+    shifted past a's so histories never cross the boundary."""
+    n_a, n_b = len(a["episode"]), len(b["episode"])
+    keys = [k for k in a if k in b and len(a[k]) == n_a and len(b[k]) == n_b]
+    out = {}
+    for k in keys:
+        va, vb = a[k], b[k]
+        if k == "episode":
+            vb = vb.astype(va.dtype) + int(va.max()) + 1
+        if va.dtype.kind == "U" or vb.dtype.kind == "U":
+            va, vb = va.astype(str), vb.astype(str)
+        out[k] = np.concatenate([va, vb])
+    return out
+
+
+def init_from(path: str, data: dict[str, np.ndarray]) -> tuple[TinyVlm, WordTokenizer]:
+    """The checkpoint's model, its vocabulary extended (appended) by the data's unseen words."""
+    from sparkd.models.tokenizer import words
+
+    r = VlmReasoner.load(path or None)
+    vocab = r.tokenizer.to_list()
+    seen = set(vocab)
+    texts = [*map(str, np.unique(data["instruction"])), *map(str, np.unique(data["answer"]))]
+    new = sorted({w for t in texts for w in words(t)} - seen)
+    tok = WordTokenizer([*vocab, *new])
+    cfg = VlmConfig(**{**r.cfg.__dict__, "vocab_size": max(r.cfg.vocab_size, len(tok))})
+    model = TinyVlm(cfg)
+    old = r.model.state_dict()
+    own = model.state_dict()
+    with torch.no_grad():
+        for k, v in old.items():
+            if own[k].shape == v.shape:
+                own[k].copy_(v)
+            else:  # embedding / tied LM head: copy the old rows
+                own[k][: v.shape[0]].copy_(v)
+    model.load_state_dict(own)
+    model.train()
+    log.info("vlm init from %r: vocab %d -> %d (+%s)", path, len(vocab), len(tok), new)
+    return model, tok
+
+
+def weighted_answer_loss(
+    model: TinyVlm,
+    frames: torch.Tensor,
+    prompt: torch.Tensor,
+    answer: torch.Tensor,
+    tok: WordTokenizer,
+    head_w: float,
+) -> torch.Tensor:
+    """Teacher-forced CE (as `TinyVlm.answer_loss`) with the tokens up to the second '.' (the
+    `head` and `target` clauses: which way, toward which object) weighted by `head_w`."""
+    logits, _ = model(frames, torch.cat([prompt, answer[:, :-1]], dim=1))
+    pred = logits[:, -answer.shape[1] :]
+    ce = torch.nn.functional.cross_entropy(
+        pred.flatten(0, 1), answer.flatten(), ignore_index=tok.pad_id, reduction="none"
+    ).view(answer.shape)
+    dot = tok.index.get(".", -1)
+    seen = torch.cumsum((answer == dot).int(), dim=1)  # dots up to and including each token
+    w = torch.where(seen - (answer == dot).int() < 2, head_w, 1.0)
+    w = w * (answer != tok.pad_id).float()
+    return (ce * w).sum() / w.sum().clamp(min=1.0)
+
+
 def answer_accuracy(r: VlmReasoner, b: VlmBatcher, idx: np.ndarray) -> dict[str, float]:
     """Greedy answers vs labels on `idx`: exact match, first clause (heading), action clause."""
     frames, prompt, answer = b.batch(idx, np.zeros(len(idx), bool))
@@ -102,18 +166,43 @@ def train_vlm(
     progress: bool = False,
     val: dict[str, np.ndarray] | None = None,
     data_meta: dict[str, Any] | None = None,
+    init: str | None = None,
+    extra: dict[str, np.ndarray] | None = None,
+    extra_frac: float = 0.0,
+    head_w: float = 1.0,
 ) -> dict[str, Any]:
+    """`init`: a VLM checkpoint folder ("" = shipped) to fine-tune (its config and vocabulary,
+    extended by the unseen words of the data; new embedding rows start small-random);
+    `extra` + `extra_frac`: a second sample set (e.g. `sparkd.train.contrast` pairs) drawn for
+    that fraction of every batch; `head_w`: loss weight of the tokens of the first two clauses
+    (`head …` and `target …`, up to the second '.') relative to the rest (1 = plain CE)."""
     rng = setup(seed)
-    tok = build_tokenizer(data["instruction"], data["answer"])
-    cfg = cfg or VlmConfig()
-    cfg = VlmConfig(**{**cfg.__dict__, "vocab_size": len(tok)})
-    model = TinyVlm(cfg)
+    if extra is not None:
+        data = concat_samples(data, extra)
+    if init is not None:
+        model, tok = init_from(init, data)
+        cfg = model.cfg
+    else:
+        tok = build_tokenizer(data["instruction"], data["answer"])
+        cfg = cfg or VlmConfig()
+        cfg = VlmConfig(**{**cfg.__dict__, "vocab_size": len(tok)})
+        model = TinyVlm(cfg)
     b = VlmBatcher(data, tok, cfg)
+    n_extra = 0 if extra is None else len(extra["episode"])
+    n_main = b.n - n_extra
 
     def loss(_s: int) -> torch.Tensor:
-        idx = rng.integers(b.n, size=batch)
+        if n_extra and extra_frac > 0.0:
+            k = round(batch * extra_frac)
+            idx = np.concatenate(
+                [rng.integers(n_main, size=batch - k), n_main + rng.integers(n_extra, size=k)]
+            )
+        else:
+            idx = rng.integers(b.n, size=batch)
         frames, prompt, answer = b.batch(idx, rng.random(batch) < 0.5)
-        return model.answer_loss(frames, prompt, answer, tok.pad_id)
+        if head_w == 1.0:
+            return model.answer_loss(frames, prompt, answer, tok.pad_id)
+        return weighted_answer_loss(model, frames, prompt, answer, tok, head_w)
 
     stats = fit(
         {"vlm": model},
@@ -131,7 +220,17 @@ def train_vlm(
         stats["val"] = answer_accuracy(r, vb, np.arange(min(200, vb.n)))
     stats["train_acc"] = answer_accuracy(r, b, rng.integers(b.n, size=200))
     meta = metadata(
-        model="vlm", seed=seed, batch=batch, lr=lr, samples=b.n, data=data_meta, **stats
+        model="vlm",
+        seed=seed,
+        batch=batch,
+        lr=lr,
+        samples=b.n,
+        data=data_meta,
+        init=init,
+        extra_samples=n_extra,
+        extra_frac=extra_frac,
+        head_w=head_w,
+        **stats,
     )
     r.save(str(out), train_meta=meta)
     log.info("vlm saved to %s: %s", out, stats)
