@@ -29,7 +29,17 @@ except ImportError:  # pragma: no cover - older metrics module
 
 log = logging.getLogger(__name__)
 
-METHOD_ORDER = ("stream", "wta", "meanpool", "single", "s1", "s1_random", "pathfollower", "orca", "expert")
+METHOD_ORDER = (
+    "stream",
+    "wta",
+    "meanpool",
+    "single",
+    "s1",
+    "s1_random",
+    "pathfollower",
+    "orca",
+    "expert",
+)
 METHOD_LABEL = {
     "stream": "stream (SPARK-VLN, token-wise streaming)",
     "wta": "wta (Wait-then-Act)",
