@@ -272,9 +272,10 @@ def _raw_ws_handshake(port: int, path: str) -> socket.socket:
 def test_client_that_stops_reading_is_dropped(daemon: Daemon) -> None:
     m0 = daemon.http.get("/metrics").text
     dropped0 = _metric(m0, "sparkd_ws_dropped_clients_total")
-    # `single`: the robot idles while the VLM reasons, so no collision ends the episode early
-    # and it runs its whole duration: ≈ 2× the ≈ 120 kB the stalled socket's buffers can hold.
-    eid = _start(daemon, 60.0, "single")
+    # The episode must run long enough to send ≈ 2× the ≈ 120 kB the stalled socket's buffers
+    # can hold. (`single` used to: its robot idles while the VLM reasons; the contrast-trained
+    # VLM now says "stop" within seconds in this scene, so `stream`, which has no text stop.)
+    eid = _start(daemon, 60.0, "stream")
     raw = _raw_ws_handshake(daemon.port, f"/v1/episodes/{eid}/stream")
     try:
         rec = Recorder(f"ws://127.0.0.1:{daemon.port}/v1/episodes/{eid}/stream")
@@ -284,6 +285,8 @@ def test_client_that_stops_reading_is_dropped(daemon: Daemon) -> None:
         # The reading client got every tick of the episode, in order, none missing.
         ticks = [e["tick"] for e in rec.of("tick")]
         assert ticks == list(range(end["ticks"])), (ticks[:5], len(ticks), end["ticks"])
+        # Precondition of what follows: enough data for the stalled socket's buffers to fill.
+        assert rec.nbytes > 200_000, f"episode too short to stall a socket ({rec.nbytes} B, {end})"
         # The stalled one is dropped: its send blocks past stream_send_timeout_s (or its queue
         # fills), it is counted and its handler is gone.
         deadline = time.monotonic() + 20
