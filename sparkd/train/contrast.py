@@ -36,12 +36,11 @@ from typing import Any
 
 import numpy as np
 
-from sparkd.models.critic import safety_value
 from sparkd.train.data import (
-    N_CRITIC,
     _bearing,
     _line_of_sight,
-    perturb,
+    candidate_values,
+    perturbed_candidates,
     reasoning_labels,
 )
 
@@ -148,7 +147,7 @@ def _pair_samples(
 ) -> list[dict[str, Any]] | None:
     """The two samples of pair (i, j) at the world's current pose, or None if they don't contrast."""
     from sparkd.sim.expert import Expert
-    from sparkd.sim.robot import robot_to_world, world_to_robot
+    from sparkd.sim.robot import world_to_robot
 
     pose = world.pose
     objs = world.scene.objects
@@ -179,21 +178,8 @@ def _pair_samples(
             return None
         if abs(_wrap(h - b)) >= abs(_wrap(h - bear[other])):
             return None
-        lattice = plan.candidates
-        cands = [plan.traj]
-        for _ in range(N_CRITIC - 1):
-            base = plan.traj if rng.random() < 0.6 else lattice[rng.integers(len(lattice))]
-            cands.append(perturb(base, rng, lattice[rng.integers(len(lattice))]).astype(np.float32))
-        cand = np.stack(cands)
-        tw = robot_to_world(pose, cand)
-        values = safety_value(
-            tw,
-            world.esdf(tw[..., :2]),
-            world.pedestrian_states(),
-            pose[:2],
-            ped_radius=float(world.crowd.settings.radius),
-            robot_radius=float(world.robot.settings.radius),
-        )
+        cand = perturbed_candidates(plan, rng)
+        values = candidate_values(world, cand)
         _, text = instruction_for(objs[me], b, rng)
         out.append(
             {
@@ -265,7 +251,7 @@ def generate_pairs(
     half_fov = math.radians(s.fov_deg) / 2
     samples: list[dict[str, Any]] = []
     n_specs = tries = 0
-    t0 = time.time()
+    t0 = time.monotonic()
     while len(samples) < 2 * n_pairs:
         if max_specs is not None and n_specs >= max_specs:
             break
@@ -309,9 +295,9 @@ def generate_pairs(
                 n_specs,
                 tries,
                 len(samples) // 2,
-                time.time() - t0,
+                time.monotonic() - t0,
             )
-    return _pack(samples, n_specs=n_specs, poses=tries, seconds=time.time() - t0)
+    return _pack(samples, n_specs=n_specs, poses=tries, seconds=time.monotonic() - t0)
 
 
 def _pack(samples: list[dict[str, Any]], **meta: Any) -> dict[str, np.ndarray]:
@@ -359,7 +345,7 @@ def main(argv: list[str] | None = None) -> int:
     import torch
 
     torch.set_num_threads(1)
-    t0 = time.time()
+    t0 = time.monotonic()
     data = generate_pairs(
         args.pairs,
         split=args.split,
@@ -374,7 +360,7 @@ def main(argv: list[str] | None = None) -> int:
         args.out,
         len(data["t"]),
         len(data["t"]) // 2,
-        time.time() - t0,
+        time.monotonic() - t0,
         data["_meta"],
     )
     return 0

@@ -78,6 +78,34 @@ def perturb(
     return out
 
 
+def perturbed_candidates(plan: Any, rng: np.random.Generator, n: int = N_CRITIC) -> np.ndarray:
+    """Critic candidates around an expert plan: its trajectory + n-1 perturbations of it (60 %)
+    or of random lattice candidates, each possibly blended with another one: (n, H, 3)."""
+    lattice = plan.candidates
+    cands = [plan.traj]
+    for _ in range(n - 1):
+        base = plan.traj if rng.random() < 0.6 else lattice[rng.integers(len(lattice))]
+        other = lattice[rng.integers(len(lattice))]
+        cands.append(perturb(base, rng, other).astype(np.float32))
+    return np.stack(cands)
+
+
+def candidate_values(world: Any, cand: np.ndarray) -> np.ndarray:
+    """Privileged `safety_value` of robot-frame candidates (n, H, 3) in the world's current state."""
+    from sparkd.sim.robot import robot_to_world
+
+    pose = world.pose
+    tw = robot_to_world(pose, cand)
+    return safety_value(
+        tw,
+        world.esdf(tw[..., :2]),
+        world.pedestrian_states(),
+        pose[:2],
+        ped_radius=float(world.crowd.settings.radius),
+        robot_radius=float(world.robot.settings.radius),
+    )
+
+
 # --- privileged reasoning labels ----------------------------------------------------------------
 def _descend(world: Any, xy: np.ndarray, dist: float = 1.5, step: float = 0.1) -> np.ndarray:
     """Follow the geodesic field downhill for `dist` metres (the reference direction)."""
@@ -176,7 +204,7 @@ def find_target(spec: Any, scene: Any) -> Any | None:
 def rollout(spec: Any, settings: DataSettings, episode_index: int) -> dict[str, np.ndarray]:
     """Samples of one episode (arrays with a leading sample axis) and its expert outcome."""
     from sparkd.sim.expert import Expert
-    from sparkd.sim.robot import robot_to_world, world_to_robot
+    from sparkd.sim.robot import world_to_robot
     from sparkd.sim.world import World
 
     rng = np.random.default_rng([settings.seed, int(spec.seed), episode_index])
@@ -227,24 +255,8 @@ def rollout(spec: Any, settings: DataSettings, episode_index: int) -> dict[str, 
                 if own is not None:
                     cand = own.astype(np.float32)  # the planner's own candidates
                 else:
-                    lattice = plan.candidates
-                    cands = [plan.traj]
-                    for _ in range(N_CRITIC - 1):
-                        base = (
-                            plan.traj if rng.random() < 0.6 else lattice[rng.integers(len(lattice))]
-                        )
-                        other = lattice[rng.integers(len(lattice))]
-                        cands.append(perturb(base, rng, other).astype(np.float32))
-                    cand = np.stack(cands)  # (M, H, 3)
-                tw = robot_to_world(pose, cand)
-                values = safety_value(
-                    tw,
-                    world.esdf(tw[..., :2]),
-                    world.pedestrian_states(),
-                    pose[:2],
-                    ped_radius=float(world.crowd.settings.radius),
-                    robot_radius=float(world.robot.settings.radius),
-                )
+                    cand = perturbed_candidates(plan, rng)  # (M, H, 3)
+                values = candidate_values(world, cand)
                 rec["rgb"].append(obs.rgb)
                 rec["depth"].append(obs.depth.astype(np.float16))
                 rec["pose"].append(pose.astype(np.float32))
