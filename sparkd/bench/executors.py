@@ -75,14 +75,45 @@ def _die_with_parent(parent: int) -> None:
         os._exit(0)
 
 
+_SCOPED_POOLS: dict[int, Any] | None = None  # worker count -> pool, inside `pool_scope()`
+
+
+@contextlib.contextmanager
+def pool_scope() -> Iterator[None]:
+    """Inside it, `map_jobs(executor="local")` keeps its process pool and reuses it across calls
+    (one per worker count): the tasks of a suite share workers, so each worker starts its model
+    processes once. On leaving, the pools are terminated (their workers' components follow them,
+    see `_die_with_parent`). Nested scopes share the outermost one."""
+    global _SCOPED_POOLS
+    if _SCOPED_POOLS is not None:
+        yield
+        return
+    _SCOPED_POOLS = {}
+    try:
+        yield
+    finally:
+        pools, _SCOPED_POOLS = _SCOPED_POOLS, None
+        for pool in pools.values():
+            pool.terminate()
+            pool.join()
+
+
+def _new_pool(workers: int) -> Any:
+    # spawn, not fork: workers start clean (no inherited zenoh sessions, threads or torch state).
+    return mp.get_context("spawn").Pool(workers, _die_with_parent, (os.getpid(),))
+
+
 def _map_local(fn: Callable[[J], R], jobs: list[J], workers: int) -> Iterator[R]:
-    if workers <= 1 or len(jobs) <= 1:
+    if workers <= 1 or (len(jobs) <= 1 and _SCOPED_POOLS is None):
         for job in jobs:
             yield fn(job)
         return
-    # spawn, not fork: workers start clean (no inherited zenoh sessions, threads or torch state).
-    ctx = mp.get_context("spawn")
-    with ctx.Pool(min(workers, len(jobs)), _die_with_parent, (os.getpid(),)) as pool:
+    if _SCOPED_POOLS is not None:
+        if workers not in _SCOPED_POOLS:
+            _SCOPED_POOLS[workers] = _new_pool(workers)
+        yield from _SCOPED_POOLS[workers].imap_unordered(fn, jobs)
+        return
+    with _new_pool(min(workers, len(jobs))) as pool:
         yield from pool.imap_unordered(fn, jobs)
 
 

@@ -270,6 +270,72 @@ def claims(eps: dict[Key, dict[str, dict]], paper: Mapping[str, Any] | None) -> 
         out.append({"claim": f"VLN Realistic: {metric} ratio wta / stream > 1", "n": len(a),
                     "estimate": r["ratio"], "lo": r["lo"], "hi": r["hi"], "paper": pv,
                     "ratio": True, "verdict": _verdict(r["lo"], r["hi"], 1.0, len(a))})  # fmt: skip
+    return out + acceptance_claims(eps)
+
+
+def _threshold_verdict(
+    est: float, lo: float, hi: float, threshold: float, above: bool, n: int
+) -> str:
+    """A claim `x ≥ threshold` (above) or `x ≤ threshold`: holds when the whole 95 % CI does."""
+    if n == 0 or not all(math.isfinite(v) for v in (est, lo, hi)):
+        return "not tested (no shared episodes, or nothing to measure)"
+    side = "≥" if above else "≤"
+    if (lo >= threshold) if above else (hi <= threshold):
+        return f"**holds** (95 % CI {side} {threshold:g})"
+    if (est >= threshold) if above else (est <= threshold):
+        return f"**does not hold** at 95 % (estimate {side} {threshold:g}, CI crosses it)"
+    return f"**does not hold** (estimate on the wrong side of {threshold:g})"
+
+
+def _drop_pairs(eps: dict[Key, dict[str, dict]], a: str, b: str) -> tuple[list, list]:
+    """Per-episode SR drops Idealized − Realistic of VLN methods a and b, on episodes all four
+    cells share."""
+    cells = [eps.get(("vln", m, md), {}) for m in (a, b) for md in ("idealized", "realistic")]
+    common = sorted(set.intersection(*(set(c) for c in cells))) if all(cells) else []
+    ai, ar, bi, br = cells
+    da = [_f(ai[e].get("SR")) - _f(ar[e].get("SR")) for e in common]
+    db = [_f(bi[e].get("SR")) - _f(br[e].get("SR")) for e in common]
+    return da, db
+
+
+def acceptance_claims(eps: dict[Key, dict[str, dict]]) -> list[dict]:
+    """The benchmark issue's acceptance claims with their thresholds (docs/benchmark.md):
+    stream − wta SR ≥ 5 points in Realistic with its CI above 0; stream's displacement per update
+    ≤ 0.3× wta's; wta / stream latency per update ≥ 4×; `single` loses the most SR from Idealized
+    to Realistic (its drop minus every other VLN method's drop, paired, above 0)."""
+    out: list[dict[str, Any]] = []
+    ks, kw = ("vln", "stream", "realistic"), ("vln", "wta", "realistic")
+    if ks in eps and kw in eps:
+        a, b = _pairs(eps, ks, kw, "SR")
+        d = _paired_diff(a, b)
+        ok = len(a) > 0 and math.isfinite(d["lo"]) and d["diff"] >= 5.0 and d["lo"] > 0.0
+        verdict = (_verdict(d["lo"], d["hi"], 0.0, len(a)) if not ok
+                   else "**holds** (≥ 5 points, 95 % CI above 0)")  # fmt: skip
+        if not ok and len(a) and d["lo"] > 0.0:
+            verdict = "**does not hold** (CI above 0 but the estimate is under 5 points)"
+        out.append({"claim": "VLN Realistic: stream − wta SR ≥ 5 points, CI above 0", "n": len(a),
+                    "estimate": d["diff"], "lo": d["lo"], "hi": d["hi"], "paper": None,
+                    "verdict": verdict})  # fmt: skip
+        for metric, num, den, thr, above, text in (
+            ("disp_avg", ks, kw, 0.3, False, "disp_avg stream / wta ≤ 0.3"),
+            ("lat_avg", kw, ks, 4.0, True, "lat_avg wta / stream ≥ 4"),
+        ):
+            x, y = _pairs(eps, num, den, metric)
+            r = paired_bootstrap_ratio(x, y)
+            out.append({"claim": f"VLN Realistic: {text}", "n": len(x), "estimate": r["ratio"],
+                        "lo": r["lo"], "hi": r["hi"], "paper": None, "ratio": True,
+                        "verdict": _threshold_verdict(r["ratio"], r["lo"], r["hi"], thr, above,
+                                                      len(x))})  # fmt: skip
+    others = sorted(m for (t, m, md) in eps if t == "vln" and md == "idealized" and m != "single")
+    if ("vln", "single", "idealized") in eps and ("vln", "single", "realistic") in eps:
+        for m in others:
+            a, b = _drop_pairs(eps, "single", m)
+            if not a:
+                continue
+            d = _paired_diff(a, b)
+            out.append({"claim": f"VLN: single's SR drop (Idealized − Realistic) > {m}'s",
+                        "n": len(a), "estimate": d["diff"], "lo": d["lo"], "hi": d["hi"],
+                        "paper": None, "verdict": _verdict(d["lo"], d["hi"], 0.0, len(a))})  # fmt: skip
     return out
 
 
@@ -400,8 +466,9 @@ def _claims_section(found: list[dict]) -> list:
         body.append([c["claim"], str(c["n"]), est, ci, paper, c["verdict"]])
     out += _table(["claim", "paired episodes", "this run", "95 % CI", "paper", "verdict"], body)
     out += ["", "A claim holds only when its paired bootstrap 95 % CI excludes the null (0 for a "
-            "difference, 1 for a ratio); the paper column is the same quantity from the paper's "
-            f"tables ({PAPER_LABEL})."]  # fmt: skip
+            "difference, 1 for a ratio) or, for a claim with a threshold (≥ 5 points, ≤ 0.3×, "
+            "≥ 4×), when the whole CI is on the claimed side of it; the paper column is the same "
+            f"quantity from the paper's tables ({PAPER_LABEL})."]  # fmt: skip
     return [*out, ""]
 
 

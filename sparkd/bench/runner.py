@@ -199,14 +199,30 @@ def _row(
     return {k: (None if isinstance(v, float) and np.isnan(v) else v) for k, v in row.items()}
 
 
-def _job(args: tuple[BenchSettings, int, tuple[Any, ...]]) -> list[dict[str, Any]]:
-    """One episode seed: every (method, mode) to do on it (a bare method name = idealized)."""
-    settings, seed, todo = args
+_EPISODE_CACHE: dict[tuple[str, str, int, str], tuple[Any, Any]] = {}
+_EPISODE_CACHE_SIZE = 8
+
+
+def _episode(settings: BenchSettings, seed: int) -> tuple[Any, Any]:
+    """(spec, scene) of one episode seed, cached per process: the jobs of one seed (one per
+    method and mode) usually land on the same worker in a row. Scenes are read-only."""
     from sparkd.sim.episodes import make_episode
     from sparkd.sim.scenes import make_scene
 
-    spec = make_episode(settings.task, settings.split, seed, settings.sim)
-    scene = make_scene(spec.scene_kind, spec.scene_seed, settings.sim)
+    key = (settings.task, settings.split, seed, settings.sim.model_dump_json())
+    if key not in _EPISODE_CACHE:
+        spec = make_episode(settings.task, settings.split, seed, settings.sim)
+        scene = make_scene(spec.scene_kind, spec.scene_seed, settings.sim)
+        while len(_EPISODE_CACHE) >= _EPISODE_CACHE_SIZE:
+            _EPISODE_CACHE.pop(next(iter(_EPISODE_CACHE)))
+        _EPISODE_CACHE[key] = (spec, scene)
+    return _EPISODE_CACHE[key]
+
+
+def _job(args: tuple[BenchSettings, int, tuple[Any, ...]]) -> list[dict[str, Any]]:
+    """Runs of one episode seed: the (method, mode) pairs to do on it (a bare name = idealized)."""
+    settings, seed, todo = args
+    spec, scene = _episode(settings, seed)
     pairs = [(t, "idealized") if isinstance(t, str) else (t[0], t[1]) for t in todo]
     return [run_episode(spec, get_method(m), settings, scene, mode) for m, mode in pairs]
 
@@ -283,17 +299,16 @@ def run_bench(
         for r in read_results(results)
         if r.get("task") == settings.task
     }
-    jobs = []
-    for seed in seeds:
-        todo = tuple(
-            (m, mode)
-            for m in settings.methods
-            for mode in settings.modes
-            if (seed, m, mode) not in done
-        )
-        if todo:
-            jobs.append((settings, seed, todo))
-    total = sum(len(j[2]) for j in jobs)
+    # One job per (seed, method, mode), seed-major: workers balance on single runs (a learned VLN
+    # run takes 100× an oracle's), and an interrupted run has finished whole seeds first.
+    jobs = [
+        (settings, seed, ((m, mode),))
+        for seed in seeds
+        for m in settings.methods
+        for mode in settings.modes
+        if (seed, m, mode) not in done
+    ]
+    total = len(jobs)
     try:
         with results.open("a", encoding="utf-8") as f, _progress(total, progress) as bar:
             for rows in map_jobs(_job, jobs, workers=settings.workers, executor=settings.executor):

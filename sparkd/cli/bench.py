@@ -74,7 +74,7 @@ def plan_runs(args: argparse.Namespace) -> tuple[str | None, list[Any]]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from sparkd.bench.executors import ExecutorError
+    from sparkd.bench.executors import ExecutorError, pool_scope
     from sparkd.clock import WallClock
 
     wall = WallClock()
@@ -84,10 +84,11 @@ def run(args: argparse.Namespace) -> int:
         date = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
         new_rows: list[dict[str, Any]] = []
         summaries = []
-        for settings in runs:
-            summaries.append(
-                _run_task(settings, args, suite=suite, date=date, on_row=new_rows.append)
-            )
+        with pool_scope():  # the tasks of a suite share one pool: models load once per worker
+            for settings in runs:
+                summaries.append(
+                    _run_task(settings, args, suite=suite, date=date, on_row=new_rows.append)
+                )
     except (ValueError, ExecutorError) as exc:
         print(f"sparkd bench: error: {exc}", file=sys.stderr)
         return 2

@@ -157,6 +157,12 @@ class Component:
         self._stack.close()
 
     def publisher(self, key: str, *, realtime: bool = True) -> Publisher:
+        """A counted publisher closed with the component. Under the sim clock every publisher is
+        lossless and in order with the clock acks (BLOCK, the acks' priority): a lockstep run must
+        not drop an output under CPU load (the real-time DROP policy would, silently, and the run
+        would no longer be reproducible), and a consumer that sees a component's ack of a tick has
+        then also received everything it published during that tick."""
+        realtime = realtime and self.sim is None
         pub = Publisher(self.session, key, realtime=realtime, counters=self.counters)
         self._stack.callback(pub.close)
         return pub

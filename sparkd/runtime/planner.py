@@ -8,12 +8,16 @@ older than `planner.max_slot_age_s` are not used: the plan falls back to no-goal
 flagged (`fallback=True`). PointNav (`s1`) plans with the episode's point goal in the robot frame.
 
 Under the sim clock an output is released only once the clock reaches its `available` stamp
-(start + latency-model cost), so consumers see it when a real planner would have finished.
+(start + latency-model cost), so consumers see it when a real planner would have finished. There it
+also waits, before reading slots at tick n, for the reasoner's ack of tick n − 1 (lockstep
+ordering, already in flight when tick n comes; never a reasoning cycle), so a lockstep run is the
+same under any CPU load.
 """
 
 from __future__ import annotations
 
 import logging
+import threading
 import zlib
 from collections import deque
 from typing import Any
@@ -24,7 +28,7 @@ from sparkd.bus.pubsub import Subscriber
 from sparkd.bus.slot_buffer import SlotBuffer, SlotBufferError
 from sparkd.clock import LatencyModel, WallClock
 from sparkd.runtime.component import Component, run_component
-from sparkd.wire import BridgeSlots, Obs, PlanTraj
+from sparkd.wire import BridgeSlots, ClockAck, Obs, PlanTraj
 
 # methods that plan with the episode's point goal; `s1_random` is the no-critic ablation of
 # `s1` (τ* = a random candidate), so the critic's effect is measured on the same episodes.
@@ -32,6 +36,7 @@ POINT_METHODS = ("s1", "s1_random")
 log = logging.getLogger(__name__)
 
 NAME = "planner"
+BARRIER_TIMEOUT_S = 5.0  # sim clock: longest wait for the reasoner's ack of the previous tick
 
 
 def slot_buffer_name(prefix: str, robot: str) -> str:
@@ -54,6 +59,22 @@ class SlotSource:
         self._sim = comp.sim is not None
         self._dt = float(comp.args.dt)
         self._history: deque[BridgeSlots] = deque(maxlen=64)
+        # Sim clock: the reasoner's acks, seen on the same link and at the same priority as its
+        # slots (Component.publisher), order them causally; see `_await_reasoner`.
+        self._reasoner_acked = -1
+        self._acked = threading.Condition()
+        self.barrier_timeouts = 0
+        if self._sim:
+            comp.closing(
+                Subscriber(
+                    comp.session,
+                    comp.keys.clock_ack("reasoner"),
+                    callback=self._on_reasoner_ack,
+                    counters=comp.counters,
+                    msg_type=ClockAck,
+                    direct=True,
+                )
+            )
         self._feed = comp.closing(
             Subscriber(
                 comp.session,
@@ -65,6 +86,34 @@ class SlotSource:
                 direct=self._sim,
             )
         )
+
+    def _on_reasoner_ack(self, msg: ClockAck) -> None:
+        with self._acked:
+            self._reasoner_acked = max(self._reasoner_acked, int(msg.tick))
+            self._acked.notify_all()
+
+    def _await_reasoner(self) -> None:
+        """Sim clock: before reading slots at tick n, wait until the reasoner's ack of tick n − 1
+        has arrived, so every slot version it released during that tick is here too, whatever
+        the CPU load (without it, a slot delayed by more than a tick changed a lockstep run).
+        The driver sent tick n only after that ack, so the wait is short. Skipped while the
+        reasoner has never acked (not part of this lockstep); a timeout is counted and logged."""
+        info = self._comp.sim.last_tick if self._comp.sim is not None else None
+        if info is None:
+            return
+        with self._acked:
+            if self._reasoner_acked < 0:
+                return
+            if not self._acked.wait_for(
+                lambda: self._reasoner_acked >= info.tick - 1, BARRIER_TIMEOUT_S
+            ):
+                self.barrier_timeouts += 1
+                log.warning(
+                    "tick %d: no reasoner ack of tick %d within %.1f s; slots may be late",
+                    info.tick,
+                    info.tick - 1,
+                    BARRIER_TIMEOUT_S,
+                )
 
     def _attach(self) -> None:
         now = self._wall.now()
@@ -79,6 +128,7 @@ class SlotSource:
     def read(self, now: float) -> tuple[np.ndarray, int, int, float] | None:
         """(slots (N, d), cycle, k, stamp) of the newest version, or None."""
         if self._sim:
+            self._await_reasoner()
             ok = [m for m in list(self._history) if m.available < now - self._dt - 1e-9]
             if not ok:
                 return None
@@ -127,7 +177,11 @@ def main(comp: Component) -> None:
     n_cand = int(pcfg.get("n_candidates", 16))
     steps = int(pcfg.get("steps", 5))
     planner = FlowPlanner.load(pcfg.get("checkpoint"))
-    comp.extra_values = lambda: {"models_loaded": 1.0}
+    slots = comp.closing(SlotSource(comp))
+    comp.extra_values = lambda: {
+        "models_loaded": 1.0,
+        "slot_barrier_timeouts": float(slots.barrier_timeouts),
+    }
     assert comp.control is not None
     control = comp.control
 
@@ -141,7 +195,6 @@ def main(comp: Component) -> None:
             direct=True,
         )
     )
-    slots = comp.closing(SlotSource(comp))
     pub = comp.publisher(comp.keys.plan_traj)
     wall = WallClock()
     pending: deque[PlanTraj] = deque()

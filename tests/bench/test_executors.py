@@ -8,7 +8,7 @@ from typing import Any
 
 import pytest
 
-from sparkd.bench.executors import ExecutorError, map_jobs
+from sparkd.bench.executors import ExecutorError, map_jobs, pool_scope
 
 HAS_RAY = importlib.util.find_spec("ray") is not None
 
@@ -35,6 +35,32 @@ def test_local_in_process_and_pool_agree() -> None:
     assert serial == [square_plus_seed(j) for j in jobs]  # in-process keeps job order
     pooled = list(map_jobs(square_plus_seed, jobs, workers=2))
     assert _by_seed(pooled) == serial
+
+
+def worker_pid(job: int) -> tuple[int, int]:
+    import os
+    import time
+
+    time.sleep(0.05)  # long enough that both workers take jobs
+    return job, os.getpid()
+
+
+def test_pool_scope_reuses_one_pool_across_calls() -> None:
+    import os
+
+    with pool_scope():
+        first = dict(map_jobs(worker_pid, range(6), workers=2))
+        second = dict(map_jobs(worker_pid, range(6, 8), workers=2))
+        single = dict(map_jobs(worker_pid, [8], workers=2))
+    assert sorted(first) == list(range(6)) and sorted(second) == [6, 7]
+    pids = set(first.values())
+    assert os.getpid() not in pids and len(pids) <= 2
+    assert set(second.values()) <= pids and set(single.values()) <= pids  # same processes
+    for pid in pids:  # and they are gone once the scope ends
+        with pytest.raises(ProcessLookupError):
+            os.kill(pid, 0)
+    outside = dict(map_jobs(worker_pid, range(4), workers=2))
+    assert not set(outside.values()) & pids  # a fresh pool outside any scope
 
 
 def test_bad_arguments_are_explained() -> None:

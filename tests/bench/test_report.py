@@ -145,3 +145,34 @@ def test_paired_ratio() -> None:
     r = paired_bootstrap_ratio([2.0, 4.0, 6.0], [1.0, 2.0, 3.0])
     assert r["ratio"] == pytest.approx(2.0) and r["lo"] == pytest.approx(2.0)
     assert np.isnan(paired_bootstrap_ratio([1.0], [0.0])["ratio"])
+
+
+def test_acceptance_claims_use_their_thresholds() -> None:
+    eps = episodes_by_cell(synthetic_rows())
+    found = {c["claim"]: c for c in claims(eps, load_paper_tables(SHIPPED_PAPER))}
+    sr = found["VLN Realistic: stream − wta SR ≥ 5 points, CI above 0"]
+    assert sr["estimate"] >= 5.0 and sr["lo"] > 0 and sr["verdict"].startswith("**holds**")
+    # Displacement is 0.3 × latency for every method, so stream / wta = 0.18 / 0.79 ≈ 0.23 ≤ 0.3.
+    disp = found["VLN Realistic: disp_avg stream / wta ≤ 0.3"]
+    assert disp["estimate"] == pytest.approx(0.18 / 0.79) and "holds" in disp["verdict"]
+    # wta / stream latency 0.79 / 0.18 ≈ 4.39: every episode has the same value, so the CI is a
+    # point and the claim holds; 4.39 is not ≥ 5, which a tighter threshold would catch.
+    lat = found["VLN Realistic: lat_avg wta / stream ≥ 4"]
+    assert lat["estimate"] == pytest.approx(0.79 / 0.18) and lat["verdict"].startswith("**holds")
+    # single loses its 20 points, wta 25, stream and meanpool 5: single's drop exceeds stream's
+    # and meanpool's but not wta's — reported as not holding against wta.
+    assert found["VLN: single's SR drop (Idealized − Realistic) > stream's"]["lo"] > 0
+    vs_wta = found["VLN: single's SR drop (Idealized − Realistic) > wta's"]
+    assert vs_wta["estimate"] < 0 and "does not hold" in vs_wta["verdict"]
+
+
+def test_threshold_claims_fail_when_the_run_falls_short() -> None:
+    rows = synthetic_rows()
+    for r in rows:  # stream's latency (and displacement) half of wta's: ratio 2, not ≥ 4
+        if r["method"] == "stream" and r["mode"] == "realistic":
+            r["lat_avg"], r["disp_avg"] = 0.395, 0.1185
+    found = {c["claim"]: c for c in claims(episodes_by_cell(rows), None)}
+    lat = found["VLN Realistic: lat_avg wta / stream ≥ 4"]
+    assert lat["estimate"] == pytest.approx(2.0) and "wrong side" in lat["verdict"]
+    disp = found["VLN Realistic: disp_avg stream / wta ≤ 0.3"]
+    assert disp["estimate"] == pytest.approx(0.5) and "does not hold" in disp["verdict"]
