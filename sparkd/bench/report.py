@@ -270,7 +270,7 @@ def claims(eps: dict[Key, dict[str, dict]], paper: Mapping[str, Any] | None) -> 
         out.append({"claim": f"VLN Realistic: {metric} ratio wta / stream > 1", "n": len(a),
                     "estimate": r["ratio"], "lo": r["lo"], "hi": r["hi"], "paper": pv,
                     "ratio": True, "verdict": _verdict(r["lo"], r["hi"], 1.0, len(a))})  # fmt: skip
-    return out + acceptance_claims(eps)
+    return out + acceptance_claims(eps, paper)
 
 
 def _threshold_verdict(
@@ -298,12 +298,20 @@ def _drop_pairs(eps: dict[Key, dict[str, dict]], a: str, b: str) -> tuple[list, 
     return da, db
 
 
-def acceptance_claims(eps: dict[Key, dict[str, dict]]) -> list[dict]:
+def acceptance_claims(
+    eps: dict[Key, dict[str, dict]], paper: Mapping[str, Any] | None = None
+) -> list[dict]:
     """The benchmark issue's acceptance claims with their thresholds (docs/benchmark.md):
     stream − wta SR ≥ 5 points in Realistic with its CI above 0; stream's displacement per update
     ≤ 0.3× wta's; wta / stream latency per update ≥ 4×; `single` loses the most SR from Idealized
     to Realistic (its drop minus every other VLN method's drop, paired, above 0)."""
     out: list[dict[str, Any]] = []
+    transfer = paper_ablation(paper).get("transfer", {})
+    p_sr = (transfer["Stream"]["SR"] - transfer["W-t-A"]["SR"]
+            if "Stream" in transfer and "W-t-A" in transfer else None)  # fmt: skip
+    rt = paper_runtime(paper)
+    p_rt = {m: rt["stream"][m] / rt["wta"][m] for m in ("lat_avg", "disp_avg")} if (
+        "wta" in rt and "stream" in rt) else {}  # fmt: skip
     ks, kw = ("vln", "stream", "realistic"), ("vln", "wta", "realistic")
     if ks in eps and kw in eps:
         a, b = _pairs(eps, ks, kw, "SR")
@@ -314,7 +322,7 @@ def acceptance_claims(eps: dict[Key, dict[str, dict]]) -> list[dict]:
         if not ok and len(a) and d["lo"] > 0.0:
             verdict = "**does not hold** (CI above 0 but the estimate is under 5 points)"
         out.append({"claim": "VLN Realistic: stream − wta SR ≥ 5 points, CI above 0", "n": len(a),
-                    "estimate": d["diff"], "lo": d["lo"], "hi": d["hi"], "paper": None,
+                    "estimate": d["diff"], "lo": d["lo"], "hi": d["hi"], "paper": p_sr,
                     "verdict": verdict})  # fmt: skip
         for metric, num, den, thr, above, text in (
             ("disp_avg", ks, kw, 0.3, False, "disp_avg stream / wta ≤ 0.3"),
@@ -322,8 +330,10 @@ def acceptance_claims(eps: dict[Key, dict[str, dict]]) -> list[dict]:
         ):
             x, y = _pairs(eps, num, den, metric)
             r = paired_bootstrap_ratio(x, y)
+            pv = p_rt.get(metric)
+            pv = None if pv is None else (pv if num == ks else 1.0 / pv)
             out.append({"claim": f"VLN Realistic: {text}", "n": len(x), "estimate": r["ratio"],
-                        "lo": r["lo"], "hi": r["hi"], "paper": None, "ratio": True,
+                        "lo": r["lo"], "hi": r["hi"], "paper": pv, "ratio": True,
                         "verdict": _threshold_verdict(r["ratio"], r["lo"], r["hi"], thr, above,
                                                       len(x))})  # fmt: skip
     others = sorted(m for (t, m, md) in eps if t == "vln" and md == "idealized" and m != "single")

@@ -159,6 +159,8 @@ def test_acceptance_claims_use_their_thresholds() -> None:
     # point and the claim holds; 4.39 is not ≥ 5, which a tighter threshold would catch.
     lat = found["VLN Realistic: lat_avg wta / stream ≥ 4"]
     assert lat["estimate"] == pytest.approx(0.79 / 0.18) and lat["verdict"].startswith("**holds")
+    assert lat["paper"] == pytest.approx(0.788 / 0.185)
+    assert disp["paper"] == pytest.approx(0.050 / 0.213) and sr["paper"] == pytest.approx(10.0)
     # single loses its 20 points, wta 25, stream and meanpool 5: single's drop exceeds stream's
     # and meanpool's but not wta's — reported as not holding against wta.
     assert found["VLN: single's SR drop (Idealized − Realistic) > stream's"]["lo"] > 0
