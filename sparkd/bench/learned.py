@@ -51,7 +51,7 @@ from sparkd.bus.pubsub import Publisher, Subscriber
 from sparkd.bus.session import BusSettings, open_session
 from sparkd.clock import LatencyModel, SimClockDriver, WallClock
 from sparkd.runtime.control import ControlPublisher, EpisodeControl, control_key
-from sparkd.runtime.simulator import Follower, act_single, follow_plan, obs_message
+from sparkd.runtime.simulator import Follower, act_single, follow_plan, obs_message, says_stop
 from sparkd.runtime.supervisor import ProcessSpec, Supervisor
 from sparkd.wire import BridgeSlots, Instruction, KeySpace, PlanTraj, VlmToken
 
@@ -343,16 +343,25 @@ class BenchWorker:
                 _record(world, follow, float(m.obs_stamp), float(m.available))
             for tok in _take_due(tokens_due, now):
                 first_token.setdefault(tok.cycle, float(tok.available))
-                if method != "single":
-                    continue
                 text_parts.append(tok.text)
-                if tok.final:
-                    actions.append(" ".join(text_parts))
-                    text_parts.clear()
-                    start = first_token.pop(tok.cycle) - model.cost("prefill", 0.0)
-                    seen = [s for s in obs_log if s <= start + EPS]
-                    if seen:
-                        _record(world, follow, seen[-1], float(tok.available))
+                if not tok.final:
+                    continue
+                answer = " ".join(text_parts)
+                text_parts.clear()
+                if method != "single":
+                    # Slot methods follow the planner; the VLM's "stop" ends the episode (once
+                    # its last token is available), as the reason-then-act one's does.
+                    first_token.pop(tok.cycle, None)
+                    if says_stop(answer):
+                        world.stop()
+                    continue
+                actions.append(answer)
+                start = first_token.pop(tok.cycle) - model.cost("prefill", 0.0)
+                seen = [s for s in obs_log if s <= start + EPS]
+                if seen:
+                    _record(world, follow, seen[-1], float(tok.available))
+            if world.done:
+                break
             # -- act ----------------------------------------------------------------------------
             if world.time <= rel + EPS:
                 if method == "single":

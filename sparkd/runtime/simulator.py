@@ -6,7 +6,9 @@ for `planner.traj_ttl_s`: with no fresh trajectory the robot brakes to a stop â€
 `World`. Per tick it publishes `metrics` (time, pose, pedestrians) which the daemon turns into the
 websocket `tick` events; at the end the episode metrics with `final = 1`. In `single` mode there
 is no planner: the final text of each reasoner cycle is parsed as a discrete action and executed
-(the robot idles while the VLM reasons). Under the sim clock it is a lockstep component.
+(the robot idles while the VLM reasons). With the slot methods (`stream`, `wta`, `meanpool`) the
+robot follows the planner, and a reasoner answer whose action is "stop" ends the episode (the
+VLM decides when it has arrived, as in `single`). Under the sim clock it is a lockstep component.
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import argparse
 import json
 import logging
 import math
+import threading
 import zlib
 from collections import deque
 from dataclasses import replace
@@ -27,6 +30,8 @@ from sparkd.runtime.component import Component, run_component
 from sparkd.wire import Instruction, Metrics, Obs, PlanTraj, VlmToken
 
 log = logging.getLogger(__name__)
+
+VLM_METHODS = ("stream", "wta", "meanpool", "single")  # episodes the reasoner's answers can end
 
 NAME = "simulator"
 MAX_PEDS_IN_METRICS = 48
@@ -111,14 +116,19 @@ def main(comp: Component) -> None:
     )
     actions: deque[str] = deque(maxlen=4)
     text: list[str] = []
+    vlm_stop = threading.Event()  # a slot method's reasoner answered "stop"
 
     def on_token(msg: VlmToken) -> None:
         text.append(msg.text)
         if msg.final:
-            actions.append(" ".join(text))
+            answer = " ".join(text)
             text.clear()
+            if method == "single":
+                actions.append(answer)
+            elif says_stop(answer):
+                vlm_stop.set()
 
-    if method == "single":
+    if method in VLM_METHODS:
         comp.closing(
             Subscriber(
                 comp.session,
@@ -146,6 +156,8 @@ def main(comp: Component) -> None:
             pub_instr.put(Instruction(stamp=now, episode_id=spec.episode_id, text=instruction))
             last_instr = now
         # -- act ----------------------------------------------------------------------------
+        if vlm_stop.is_set() and not world.done:
+            world.stop()  # the VLM's "stop" ends a slot method's episode too
         if world.time <= t + 1e-9 and frame > 0 and not world.done:
             if method == "single":
                 act_single(world, actions, dt)
@@ -200,6 +212,16 @@ def obs_message(o: Any, episode_id: str, frame: int, stamp: float) -> Obs:
         depth=np.ascontiguousarray(np.clip(o.depth, 0.0, 60000.0), np.float16),
         pose=np.asarray(o.pose, np.float64),
     )
+
+
+def says_stop(text: str) -> bool:
+    """Whether a reasoner answer's action is "stop" (an answer without a parsable action: no)."""
+    from sparkd.sim.world import ActionParseError, parse_action
+
+    try:
+        return parse_action(text).kind == "stop"
+    except ActionParseError:
+        return False
 
 
 def act_single(world: Any, actions: deque[str], dt: float) -> None:

@@ -91,8 +91,14 @@ def run_vln(
     cycle_s: float = 0.5,
     prefill_s: float = 0.15,
     token_s: float = 0.03,
+    vlm_stop: bool = True,
 ) -> tuple[EpisodeResult, float]:
-    """VLN `stream`; returns the result and the early-vs-full heading agreement of its cycles."""
+    """VLN `stream`; returns the result and the early-vs-full heading agreement of its cycles.
+
+    `vlm_stop`: the episode ends when a cycle's answer says "stop", once its last token is
+    available (the benchmark's rule for every VLM method); False = only the time budget ends it.
+    """
+    from sparkd.runtime.simulator import says_stop
     from sparkd.sim.world import World
 
     world = World(spec)
@@ -103,13 +109,20 @@ def run_vln(
     agree: list[bool] = []
     tick = 0
     traj = None
+    stop_at = math.inf
     while not world.done:
+        if t >= stop_at - 1e-9:
+            world.stop()
+            break
         if t - cycle_t >= cycle_s - 1e-9:  # new reasoner cycle on the newest frames
             obs = world.observe()
             frames = ([*frames, obs.rgb])[-reasoner.cfg.n_frames :]
-            hidden = [s.hidden for s in reasoner.generate(np.stack(frames), spec.instruction)]
+            steps = list(reasoner.generate(np.stack(frames), spec.instruction))
+            hidden = [s.hidden for s in steps]
             cycle_t = t
             k_full = len(hidden)
+            if vlm_stop and says_stop(" ".join(s.text for s in steps)):
+                stop_at = t + prefill_s + token_s * (k_full - 1)
             early = bridge(np.stack(hidden[: max(1, k_full // 4)]))
             full = bridge(np.stack(hidden))
             a = planner.plan(obs.rgb, obs.depth, SlotGoal(early), seed=tick).traj

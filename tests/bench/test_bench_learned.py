@@ -88,3 +88,19 @@ def test_learned_methods_through_components(tmp_path: Path) -> None:
     assert hashes["s1", "idealized"] != hashes["s1_random", "idealized"]
     ideal = next(r for r in pn_rows if r["mode"] == "idealized" and r["method"] == "s1")
     assert ideal["lat_max"] == 0.0  # the world is frozen while the planner computes
+
+
+def test_the_vlm_stop_ends_a_slot_method_episode(tmp_path: Path) -> None:
+    """`stream` follows the planner, but the reasoner decides when it has arrived: on test episode
+    200000 the shipped VLM answers "stop" near the goal, which ends the episode there (before the
+    rule, the robot drove on until its time budget ran out, 638 ticks, and failed)."""
+    from sparkd.runtime.simulator import says_stop
+
+    assert says_stop("head ahead . target visible near . the next action is stop")
+    assert not says_stop("the next action is turn left 30 degrees")
+    assert not says_stop("no action named here")
+    out = tmp_path / "stop"
+    _bench(out, "--task", "vln", "--methods", "stream", "--modes", "idealized")
+    (row,) = _check_rows(out, {("vln", "stream", "idealized")})
+    assert row["end_reason"] == "stop" and row["steps"] < 638
+    assert row["SR"] == 100.0 and row["NE"] <= 3.0
