@@ -45,6 +45,21 @@ def sessions() -> Iterator[tuple[Any, Any]]:
     hub.close()
 
 
+def _planner_side(session: Any) -> tuple[SimClock, SlotSource]:
+    """The planner's clock follower and slot source, on a stand-in for its `Component`."""
+    counters = BusCounters()
+    sim = SimClock(session, "planner", keys=KEYS, counters=counters)
+    comp = SimpleNamespace(
+        session=session,
+        keys=KEYS,
+        counters=counters,
+        args=SimpleNamespace(dt=DT),
+        closing=lambda x: x,
+        sim=sim,
+    )
+    return sim, SlotSource(comp)  # type: ignore[arg-type]
+
+
 def _slot(available: float) -> BridgeSlots:
     return BridgeSlots(
         stamp=available,
@@ -66,17 +81,7 @@ def _wait(pred: Any, timeout: float = 5.0) -> None:
 
 def test_late_slot_is_waited_for_not_missed(sessions: tuple[Any, Any]) -> None:
     hub, planner_session = sessions
-    counters = BusCounters()
-    sim = SimClock(planner_session, "planner", keys=KEYS, counters=counters)
-    comp = SimpleNamespace(
-        session=planner_session,
-        keys=KEYS,
-        counters=counters,
-        args=SimpleNamespace(dt=DT),
-        closing=lambda x: x,
-        sim=sim,
-    )
-    src = SlotSource(comp)  # type: ignore[arg-type]
+    sim, src = _planner_side(planner_session)
     ticks = Publisher(hub, KEYS.clock, realtime=False)
     acks = Publisher(hub, KEYS.clock_ack("reasoner"), realtime=False)
     slots = Publisher(hub, KEYS.bridge_slots, realtime=False)
@@ -109,17 +114,7 @@ def test_late_slot_is_waited_for_not_missed(sessions: tuple[Any, Any]) -> None:
 
 def test_no_wait_without_a_reasoner_in_the_lockstep(sessions: tuple[Any, Any]) -> None:
     hub, planner_session = sessions
-    counters = BusCounters()
-    sim = SimClock(planner_session, "planner", keys=KEYS, counters=counters)
-    comp = SimpleNamespace(
-        session=planner_session,
-        keys=KEYS,
-        counters=counters,
-        args=SimpleNamespace(dt=DT),
-        closing=lambda x: x,
-        sim=sim,
-    )
-    src = SlotSource(comp)  # type: ignore[arg-type]
+    sim, src = _planner_side(planner_session)
     ticks = Publisher(hub, KEYS.clock, realtime=False)
     time.sleep(0.3)
     try:
