@@ -123,6 +123,7 @@ class PlannerSettings(Section):
     waypoint_dt: float = Field(default=0.25, gt=0)
     traj_ttl_s: float = Field(default=0.5, gt=0)
     max_slot_age_s: float = Field(default=2.0, gt=0)
+    route: bool = True  # point goals: plan along a route on the robot's own map (EgoMap)
 
 
 class ReasonerSettings(Section):

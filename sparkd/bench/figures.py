@@ -34,6 +34,7 @@ COLORS = {
     "single": "#2CA02C",
     "s1": "#17BECF",
     "s1_random": "#9EDAE5",
+    "s1_direct": "#AEC7E8",
     "pathfollower": "#7F7F7F",
     "orca": "#BCBD22",
     "expert": "#8C564B",

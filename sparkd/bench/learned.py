@@ -50,14 +50,19 @@ from sparkd.bus.counters import BusCounters
 from sparkd.bus.pubsub import Publisher, Subscriber
 from sparkd.bus.session import BusSettings, open_session
 from sparkd.clock import LatencyModel, SimClockDriver, WallClock
-from sparkd.runtime.control import ControlPublisher, EpisodeControl, control_key
+from sparkd.runtime.control import (
+    POINT_METHODS,
+    ControlPublisher,
+    EpisodeControl,
+    control_key,
+)
 from sparkd.runtime.simulator import Follower, act_single, follow_plan, obs_message, says_stop
 from sparkd.runtime.supervisor import ProcessSpec, Supervisor
 from sparkd.wire import BridgeSlots, Instruction, KeySpace, PlanTraj, VlmToken
 
 log = logging.getLogger(__name__)
 
-LEARNED = ("stream", "wta", "meanpool", "single", "s1", "s1_random")
+LEARNED = ("stream", "wta", "meanpool", "single", *POINT_METHODS)
 COMPONENTS = ("reasoner", "planner")
 ALIGN_S = 1.0  # episodes start on multiples of this clock time (planner phase stays fixed)
 EPS = 1e-9
@@ -286,7 +291,7 @@ class BenchWorker:
             raise ValueError(f"world dt {world.dt} != clock dt {dt}")
         ep_id = f"{run_id}#{self.episodes}"
         self.episodes += 1
-        goal = (float(spec.goal[0]), float(spec.goal[1])) if method in ("s1", "s1_random") else None
+        goal = (float(spec.goal[0]), float(spec.goal[1])) if method in POINT_METHODS else None
         now = self.driver.now()
         self.control.put(
             EpisodeControl(
@@ -370,7 +375,7 @@ class BenchWorker:
                     plan = self._newest_plan(now, t0)
                     if follow_plan(world, follow, plan, now, dt, record=False):
                         plans_applied += 1
-                        if method in ("s1", "s1_random") and plan is not None:
+                        if method in POINT_METHODS and plan is not None:
                             _record(world, follow, float(plan.obs_stamp), float(plan.available))
             if len(obs_log) > 256:
                 del obs_log[:128]

@@ -21,6 +21,7 @@ import numpy as np
 import sparkd
 from sparkd.bench.metrics import aggregate, bootstrap_ci, episode_metrics, paired_bootstrap_diff
 from sparkd.clock import WallClock
+from sparkd.runtime.control import POINT_METHODS
 from sparkd.sim.config import SimSettings
 from sparkd.sim.world import World, WorldSettings
 
@@ -68,7 +69,7 @@ METHODS: dict[str, MethodSpec] = {
         n: MethodSpec(
             n, _no_controller, auto_stop=True, privileged=False, tasks=("pointnav",), learned=True
         )
-        for n in ("s1", "s1_random")  # s1_random: τ* = a random candidate (critic ablation)
+        for n in POINT_METHODS  # s1 and its critic (s1_random) and route (s1_direct) ablations
     },
 }
 

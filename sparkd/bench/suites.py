@@ -33,6 +33,7 @@ METHOD_TASKS: dict[str, tuple[str, ...]] = {
     "single": ("vln",),
     "s1": ("pointnav",),
     "s1_random": ("pointnav",),
+    "s1_direct": ("pointnav",),
     "pathfollower": ("pointnav",),
     "orca": ("pointnav",),
     "expert": ("pointnav", "vln"),

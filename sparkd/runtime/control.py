@@ -22,6 +22,12 @@ log = logging.getLogger(__name__)
 CONTROL_VERSION = 1
 
 
+# Methods that plan with the episode's point goal (PointNav): `s1` steers the planner along a
+# route on the robot's own map (`sparkd.models.egomap`), `s1_random` is its critic ablation
+# (τ* = a random candidate), `s1_direct` its route ablation (the goal point straight).
+POINT_METHODS = ("s1", "s1_random", "s1_direct")
+
+
 class EpisodeControl(BaseModel):
     model_config = ConfigDict(extra="forbid", frozen=True)
 
@@ -31,7 +37,9 @@ class EpisodeControl(BaseModel):
     episode_id: str = Field(default="", max_length=128)
     active: bool = False
     task: Literal["pointnav", "vln"] = "vln"
-    method: Literal["stream", "wta", "meanpool", "single", "s1", "s1_random"] = "stream"
+    method: Literal["stream", "wta", "meanpool", "single", "s1", "s1_random", "s1_direct"] = (
+        "stream"
+    )
     latency: str = Field(default="zero", max_length=64)
     goal: tuple[float, float] | None = None  # world frame, PointNav only
 

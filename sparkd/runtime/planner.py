@@ -5,7 +5,9 @@ subscriber) and the newest slots — from the shared-memory `SlotBuffer` the rea
 host, or from the `bridge/slots` zenoh feeder when the reasoner runs elsewhere (whichever is newer)
 — runs `FlowPlanner.plan` and publishes `plan/traj` with the slot version and age it used. Slots
 older than `planner.max_slot_age_s` are not used: the plan falls back to no-goal mode and is
-flagged (`fallback=True`). PointNav (`s1`) plans with the episode's point goal in the robot frame.
+flagged (`fallback=True`). PointNav (`s1`, `s1_random`) plans toward a waypoint on the route to the
+episode's goal through the robot's own map (`EgoMap`, built from the observations it plans on;
+`planner.route: false` or the `s1_direct` method give it the goal point straight).
 
 Under the sim clock an output is released only once the clock reaches its `available` stamp
 (start + latency-model cost), so consumers see it when a real planner would have finished. There it
@@ -28,11 +30,9 @@ from sparkd.bus.pubsub import Subscriber
 from sparkd.bus.slot_buffer import SlotBuffer, SlotBufferError
 from sparkd.clock import LatencyModel, WallClock
 from sparkd.runtime.component import Component, run_component
+from sparkd.runtime.control import POINT_METHODS
 from sparkd.wire import BridgeSlots, ClockAck, Obs, PlanTraj
 
-# methods that plan with the episode's point goal; `s1_random` is the no-critic ablation of
-# `s1` (τ* = a random candidate), so the critic's effect is measured on the same episodes.
-POINT_METHODS = ("s1", "s1_random")
 log = logging.getLogger(__name__)
 
 NAME = "planner"
@@ -166,6 +166,7 @@ def _robot_frame(pose: np.ndarray, goal_xy: tuple[float, float]) -> np.ndarray:
 def main(comp: Component) -> None:
     import torch
 
+    from sparkd.models.egomap import EgoMap
     from sparkd.models.obs import MotionHistory
     from sparkd.models.planner import FlowPlanner, PointGoal, SlotGoal
 
@@ -176,11 +177,16 @@ def main(comp: Component) -> None:
     max_age = float(pcfg.get("max_slot_age_s", 3.0))
     n_cand = int(pcfg.get("n_candidates", 16))
     steps = int(pcfg.get("steps", 5))
+    use_route = bool(pcfg.get("route", True))
     planner = FlowPlanner.load(pcfg.get("checkpoint"))
     slots = comp.closing(SlotSource(comp))
+    egomap = EgoMap()  # the robot's own map for the point-goal route (per episode)
+    map_episode: str | None = None
     comp.extra_values = lambda: {
         "models_loaded": 1.0,
         "slot_barrier_timeouts": float(slots.barrier_timeouts),
+        "route_searches": float(egomap.replans),
+        "route_unreachable": float(egomap.unreachable),
     }
     assert comp.control is not None
     control = comp.control
@@ -233,7 +239,15 @@ def main(comp: Component) -> None:
         fallback = False
         slot_cycle, slot_k, slot_age = -1, -1, 0.0
         if ctl.method in POINT_METHODS and ctl.goal is not None:
-            goal = PointGoal(_robot_frame(obs.pose, ctl.goal))
+            target = np.asarray(ctl.goal, np.float64)
+            if use_route and ctl.method != "s1_direct":
+                pose = np.asarray(obs.pose, np.float64)
+                if map_episode != ctl.episode_id:
+                    map_episode = ctl.episode_id
+                    egomap.reset(pose[:2], target)
+                egomap.update(np.asarray(obs.depth, np.float32), pose, float(obs.stamp))
+                target = egomap.waypoint(pose)
+            goal = PointGoal(_robot_frame(obs.pose, (float(target[0]), float(target[1]))))
         else:
             got = slots.read(now)
             if got is not None and now - got[3] <= max_age:

@@ -32,6 +32,7 @@ from sparkd.bus.pubsub import Subscriber
 from sparkd.bus.slot_buffer import SlotBuffer, SlotBufferError
 from sparkd.clock import LatencyModel, WallClock
 from sparkd.runtime.component import Component, run_component
+from sparkd.runtime.control import POINT_METHODS
 from sparkd.runtime.planner import slot_buffer_name
 from sparkd.wire import BridgeSlots, Instruction, Obs, VlmHidden, VlmToken
 
@@ -144,7 +145,7 @@ class Reasoner:
             return
         assert self.comp.control is not None
         ctl = self.comp.control.latest
-        if ctl.method in ("s1", "s1_random"):
+        if ctl.method in POINT_METHODS:
             return
         instr = self.instr.latest()
         if obs is None or instr is None or not self.frames:

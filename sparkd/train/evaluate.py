@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from sparkd.models.bridge import LatentBridge
+from sparkd.models.egomap import EgoMap, EgoMapConfig
 from sparkd.models.planner import FlowPlanner, PointGoal, SlotGoal
 from sparkd.models.vlm import VlmReasoner
 
@@ -28,6 +29,11 @@ class EpisodeResult:
     collision: bool
     geodesic_end: float
     ped_contacts: int
+    end_reason: str = ""
+    stuck_s: float = 0.0  # time spent having moved < 0.1 m in the 3 s before
+
+
+STUCK_WINDOW_S = 3.0
 
 
 def _result(world: Any) -> EpisodeResult:
@@ -39,12 +45,27 @@ def _result(world: Any) -> EpisodeResult:
         else np.zeros((1, 1))
     )
     col = bool((d < tr.robot_radius + tr.ped_radius).any())
-    return EpisodeResult(bool(tr.success), col, float(tr.geodesic_end), int(tr.ped_contacts))
+    lag = max(1, round(STUCK_WINDOW_S / world.dt))
+    xy = tr.robot_xy
+    moved = np.hypot(*(xy[lag:] - xy[:-lag]).T) if len(xy) > lag else np.zeros(0)
+    return EpisodeResult(
+        bool(tr.success),
+        col,
+        float(tr.geodesic_end),
+        int(tr.ped_contacts),
+        str(tr.end_reason),
+        float((moved < 0.1).sum() * world.dt),
+    )
 
 
 def run_pointnav(
-    spec: Any, planner: FlowPlanner | None, select: str = "critic", controller: str | None = None
+    spec: Any,
+    planner: FlowPlanner | None,
+    select: str = "critic",
+    controller: str | None = None,
+    route: EgoMapConfig | None = None,
 ) -> EpisodeResult:
+    """`route`: steer the planner through waypoints on the robot's own map (`EgoMap`)."""
     from sparkd.models.obs import MotionHistory
     from sparkd.sim.controllers import make_controller
     from sparkd.sim.robot import world_to_robot
@@ -53,6 +74,9 @@ def run_pointnav(
     world = World(spec)
     ctrl = make_controller(controller, world) if controller else None
     history = MotionHistory()
+    egomap = EgoMap(route) if route is not None else None
+    if egomap is not None:
+        egomap.reset(world.pose[:2], world.goal)
     tick = 0
     traj = None
     while not world.done:
@@ -66,6 +90,9 @@ def run_pointnav(
                     world.stop()
                     break
                 obs = world.observe()
+                if egomap is not None:
+                    egomap.update(obs.depth, world.pose, world.time)
+                    g = world_to_robot(world.pose, egomap.waypoint(world.pose))
                 prev_depth, ego = history.previous(world.time, world.pose)
                 history.push(world.time, obs.depth, world.pose)
                 traj = planner.plan(

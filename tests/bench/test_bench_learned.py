@@ -1,6 +1,6 @@
 """Learned methods through the daemon's reasoner/planner processes, end to end via `sparkd bench`.
 
-A small slice (1 VLN episode × stream/wta realistic, 1 PointNav episode × s1/s1_random) in
+A small slice (1 VLN episode × stream/wta realistic, 1 PointNav episode × s1 and its two ablations) in
 subprocesses; every artifact's schema is checked, and a second identical `profile:` run must give
 the same summary.json but for its date (lockstep determinism).
 """
@@ -78,14 +78,21 @@ def test_learned_methods_through_components(tmp_path: Path) -> None:
 
     # PointNav: the flow planner with the point goal, no VLM, in both modes.
     pn = tmp_path / "pn"
-    _bench(pn, "--task", "pointnav", "--methods", "s1,s1_random", "--modes", "idealized,realistic")
+    _bench(pn, "--task", "pointnav", "--methods", "s1,s1_random,s1_direct",
+           "--modes", "idealized,realistic")  # fmt: skip
     pn_rows = _check_rows(
         pn,
-        {("pointnav", m, mode) for m in ("s1", "s1_random") for mode in ("idealized", "realistic")},
+        {
+            ("pointnav", m, mode)
+            for m in ("s1", "s1_random", "s1_direct")
+            for mode in ("idealized", "realistic")
+        },
     )
-    # The no-critic ablation runs the same episode with another τ* rule: another trajectory.
+    # The ablations run the same episode with another τ* rule (no critic) or without the
+    # own-map route (goal point straight): other trajectories.
     hashes = {(r["method"], r["mode"]): r["trace_hash"] for r in pn_rows}
     assert hashes["s1", "idealized"] != hashes["s1_random", "idealized"]
+    assert hashes["s1", "idealized"] != hashes["s1_direct", "idealized"]
     ideal = next(r for r in pn_rows if r["mode"] == "idealized" and r["method"] == "s1")
     assert ideal["lat_max"] == 0.0  # the world is frozen while the planner computes
 

@@ -1,0 +1,223 @@
+"""The robot's own map and a route waypoint for the point-goal planner.
+
+The flow planner is reactive: it sees 5 m ahead in a 90° cone and nothing it has seen before, so
+a point goal behind a wall pulls it into the wall's pocket and a multi-room episode times out.
+`EgoMap` remembers what the robot's depth camera has shown (a log-odds occupancy grid in the
+world frame, from the robot's own depth frames and poses — no privileged map), and `waypoint`
+returns the point `lookahead_m` down the shortest route to the goal through that map, unknown
+cells counting as free (optimistic), which the planner then gets as its point goal. The classic
+global-planner / local-planner split of a robot navigation stack, with the learned planner local.
+
+Depth is the 2.5D caster's perpendicular depth; a pixel is an obstacle when it is nearer than the
+floor or ceiling plane its row would show. Each image column is one ray: cells it passes are seen
+free, its nearest obstacle and `shadow_m` behind it (its body) are seen occupied. Two layers: what
+reaches the ceiling or stays below a person's height (walls, furniture) is kept — a ray grazing a
+wall barely lowers it; what is person-high fades within seconds unless seen again and is cleared
+by any ray through it, so a crowd at a door reroutes the robot only while it is there. With
+`stretch` the planner gets the waypoint's direction at the remaining route length, so the goal
+distance it was trained with stays true. The route is searched again every `replan_every`
+updates, when the robot leaves it or when a newly seen obstacle blocks it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+
+from sparkd.sim.geodesic import descend_path, geodesic_field, resample
+
+
+@dataclass(frozen=True)
+class EgoMapConfig:
+    resolution: float = 0.1  # m per cell
+    margin_m: float = 8.0  # map extent beyond the start-goal box
+    fov_deg: float = 90.0
+    camera_height: float = 1.0
+    ceiling_height: float = 2.5
+    depth_max: float = 5.0
+    hit: float = 1.0  # log-odds added per observed obstacle
+    miss: float = 0.5  # log-odds removed per observed free pass (people, furniture)
+    wall_miss: float = 0.1  # the same for walls: a ray grazing a wall must not erase it
+    clamp: tuple[float, float] = (-2.0, 3.0)
+    wall_top_m: float = 2.2  # an obstacle reaching this high (or the image's top) is a wall
+    person_min_m: float = 1.3  # one whose top lies in [this, wall_top_m) may be a person
+    transient_decay_s: float = 4.0  # possible people fade unless seen again
+    occupied: float = 0.5  # log-odds above which a cell blocks the route
+    shadow_m: float = 0.4  # cells this far behind a seen surface count as its body
+    inflate_m: float = 0.3  # robot radius + margin
+    lookahead_m: float = 2.5
+    # the planner's goal: the waypoint's direction at the remaining route length (True), so the
+    # goal-distance features it was trained on stay true, or the waypoint itself (False)
+    stretch: bool = True
+    replan_every: int = 5  # route recomputed every this many updates (and when blocked)
+
+
+class EgoMap:
+    """Occupancy from the robot's own depth and pose; `reset` per episode, then `update`/`waypoint`."""
+
+    def __init__(self, cfg: EgoMapConfig | None = None) -> None:
+        self.cfg = cfg or EgoMapConfig()
+        self._logodds = np.zeros((1, 1), np.float32)  # walls and low furniture: kept
+        self._transient = np.zeros((1, 1), np.float32)  # person-high obstacles: fade
+        self._stamp: float | None = None
+        self._origin = np.zeros(2)
+        self._goal = np.zeros(2)
+        self._route: np.ndarray | None = None
+        self._since_route = 0
+        self.replans = 0
+        self.unreachable = 0  # route searches that found no way (the direct goal is used)
+
+    def reset(self, start_xy: np.ndarray, goal_xy: np.ndarray) -> None:
+        c = self.cfg
+        lo = np.minimum(start_xy, goal_xy) - c.margin_m
+        hi = np.maximum(start_xy, goal_xy) + c.margin_m
+        shape = np.ceil((hi - lo) / c.resolution).astype(int)
+        self._origin = lo.astype(np.float64)
+        self._goal = np.asarray(goal_xy, np.float64)
+        self._logodds = np.zeros((int(shape[1]), int(shape[0])), np.float32)
+        self._transient = np.zeros_like(self._logodds)
+        self._stamp = None
+        self._route = None
+        self._since_route = 0
+
+    @property
+    def occupancy(self) -> np.ndarray:
+        """bool (H, W): cells the robot has seen occupied."""
+        return (self._logodds > self.cfg.occupied) | (self._transient > self.cfg.occupied)
+
+    def _cells(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        c = np.floor((xy - self._origin) / self.cfg.resolution).astype(np.int64)
+        h, w = self._logodds.shape
+        ok = (c[:, 0] >= 0) & (c[:, 0] < w) & (c[:, 1] >= 0) & (c[:, 1] < h)
+        return c[:, 1], c[:, 0], ok
+
+    def update(self, depth: np.ndarray, pose: np.ndarray, stamp: float) -> None:
+        """Fold one depth frame (H, W) m, seen from pose (x, y, yaw) at clock time `stamp` (s)."""
+        c = self.cfg
+        if self._stamp is not None and stamp > self._stamp:
+            self._transient *= np.float32(np.exp(-(stamp - self._stamp) / c.transient_decay_s))
+        self._stamp = stamp
+        d = np.asarray(depth, np.float32)
+        h, w = d.shape
+        f = (w / 2) / np.tan(np.radians(c.fov_deg) / 2)
+        u = (w / 2 - (np.arange(w) + 0.5)) / f  # > 0: left
+        dv = (np.arange(h) + 0.5) - h / 2  # > 0: below the horizon
+        with np.errstate(divide="ignore"):
+            plane = np.where(
+                dv > 0, c.camera_height * f / dv, (c.ceiling_height - c.camera_height) * f / -dv
+            )
+        plane = np.minimum(plane, c.depth_max)[:, None]  # (H, 1)
+        obstacle = (d < 0.92 * plane) & (d < c.depth_max - 0.05)
+        near = np.where(obstacle, d, np.inf).min(axis=0)  # (W,) nearest obstacle per column
+        hit = np.isfinite(near)
+        # how high the nearest obstacle reaches: its pixels are those within a band of its depth
+        band = obstacle & (np.abs(d - near[None, :]) < 0.1 + 0.05 * near[None, :])
+        z = c.camera_height - dv[:, None] * d / f  # (H, W) height of each pixel's surface
+        top = np.where(band, z, -np.inf).max(axis=0)
+        # the image's top row cuts a wall nearer than ~1.2 m, and a person nearer than ~0.7 m
+        # (1.7 m tall); only past that can a cut-off obstacle be told to be a wall
+        # static: walls and furniture too low to be a person; the rest may walk away
+        wall = hit & ((top >= c.wall_top_m) | (band[0] & (near >= 0.75)) | (top < c.person_min_m))
+        reach = np.where(hit, near, c.depth_max - 0.5)  # forward distance seen free
+        step = 0.5 * c.resolution
+        n = int(np.ceil((c.depth_max + 0.5) / step))
+        t = np.arange(n) * step  # forward samples
+        cs, sn = np.cos(pose[2]), np.sin(pose[2])
+        fwd = t[None, :] * np.ones((w, 1))
+        free = fwd < (reach[:, None] - c.resolution)
+        lat = fwd * u[:, None]
+        wx = pose[0] + cs * fwd - sn * lat
+        wy = pose[1] + sn * fwd + cs * lat
+        seen_free = np.stack([wx[free], wy[free]], 1)
+        self._add(seen_free, -c.miss, self._transient)
+        self._add(seen_free, -c.wall_miss, self._logodds)
+        # the surface and the cells behind it (an obstacle has a body; without it, the unseen
+        # inside of a desk or the wall behind it reads free and the route goes through)
+        behind = np.arange(0.0, c.shadow_m + 1e-9, c.resolution)
+        r = np.where(hit, near, 0.0)[:, None] + behind[None, :]  # (W, B) forward distances
+        ex = pose[0] + cs * r - sn * r * u[:, None]
+        ey = pose[1] + sn * r + cs * r * u[:, None]
+        self._add(np.stack([ex[wall].ravel(), ey[wall].ravel()], 1), c.hit, self._logodds)
+        low = hit & ~wall
+        self._add(np.stack([ex[low].ravel(), ey[low].ravel()], 1), c.hit, self._transient)
+        self._since_route += 1
+
+    def _add(self, xy: np.ndarray, value: float, grid: np.ndarray) -> None:
+        """Add `value` once to every cell of `grid` that points xy (N, 2) fall in."""
+        if not len(xy):
+            return
+        r, col, ok = self._cells(xy)
+        flat = np.unique(r[ok] * grid.shape[1] + col[ok])
+        v = grid.reshape(-1)
+        v[flat] = np.clip(v[flat] + value, *self.cfg.clamp)
+
+    def _free(self, pose_xy: np.ndarray) -> np.ndarray:
+        c = self.cfg
+        occ = self.occupancy
+        if not occ.any():
+            return np.ones_like(occ)
+        clear = ndimage.distance_transform_edt(~occ) * c.resolution > c.inflate_m
+        # the robot's own and the goal's surroundings stay passable (it stands there; the goal
+        # may sit next to furniture closer than the inflation)
+        k = max(1, round(c.inflate_m / c.resolution))
+        for p in (pose_xy, self._goal):
+            r, col, ok = self._cells(np.asarray(p, np.float64)[None])
+            if ok[0]:
+                win = np.s_[max(r[0] - k, 0) : r[0] + k + 1, max(col[0] - k, 0) : col[0] + k + 1]
+                clear[win] |= ~occ[win]
+        return clear
+
+    def route(self, pose_xy: np.ndarray) -> np.ndarray | None:
+        """(P, 2) shortest route from pose_xy to the goal through the map, or None."""
+        c = self.cfg
+        free = self._free(pose_xy)
+        field = geodesic_field(free, self._origin, c.resolution, self._goal)
+        try:
+            path = descend_path(field, free, self._origin, c.resolution, pose_xy, self._goal, 0.25)
+        except ValueError:
+            return None
+        return path
+
+    def waypoint(self, pose: np.ndarray) -> np.ndarray:
+        """World (2,): the point `lookahead_m` along the route (the goal itself when nearer)."""
+        c = self.cfg
+        xy = np.asarray(pose[:2], np.float64)
+        if (
+            self._route is None
+            or self._since_route >= c.replan_every
+            or self._off_route(xy)
+            or self._route_blocked()
+        ):
+            self._route = self.route(xy)
+            self._since_route = 0
+            self.replans += 1
+            if self._route is None:
+                self.unreachable += 1
+        if self._route is None:
+            return self._goal.copy()
+        # the route point nearest the robot, then lookahead along the route from there
+        route = self._route
+        i = int(np.argmin(np.hypot(*(route - xy).T)))
+        seg = np.hypot(*np.diff(route[i:], axis=0).T)
+        s = np.concatenate([[0.0], np.cumsum(seg)])
+        k = min(i + int(np.searchsorted(s, c.lookahead_m)), len(route) - 1)
+        wp = route[k].copy()
+        if c.stretch:
+            v = wp - xy
+            n = float(np.hypot(*v))
+            if n > 1e-6:
+                wp = xy + v / n * max(n, float(s[-1]) + float(np.hypot(*(route[i] - xy))))
+        return wp
+
+    def _route_blocked(self) -> bool:
+        """True when a cell the cached route passes over has since been seen occupied."""
+        assert self._route is not None
+        pts = resample(self._route, 0.5 * self.cfg.resolution)
+        r, col, ok = self._cells(pts)
+        return bool(self.occupancy[r[ok], col[ok]].any())
+
+    def _off_route(self, xy: np.ndarray) -> bool:
+        assert self._route is not None
+        return float(np.min(np.hypot(*(self._route - xy).T))) > 1.0

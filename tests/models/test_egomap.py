@@ -1,0 +1,113 @@
+"""EgoMap: the robot's own occupancy map and the route waypoint the point-goal planner follows."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sparkd.models.egomap import EgoMap, EgoMapConfig
+from sparkd.sim.controllers import make_controller
+from sparkd.sim.episodes import make_episodes
+from sparkd.sim.world import World
+
+H = W = 64
+F = 32.0  # focal length (px) of a 64-px, 90° camera
+
+
+def frame(
+    obstacles: list[tuple[int, int, float, float]], cam_h: float = 1.0, ceiling: float = 2.5
+) -> np.ndarray:
+    """Depth (H, W) of an empty room (floor, ceiling, nothing within 5 m) with obstacles given as
+    (first column, last column, perpendicular depth m, top height m)."""
+    dv = (np.arange(H) + 0.5) - H / 2
+    with np.errstate(divide="ignore"):
+        plane = np.where(dv > 0, cam_h * F / dv, (ceiling - cam_h) * F / -dv)
+    d = np.repeat(np.minimum(plane, 5.0)[:, None], W, 1).astype(np.float32)
+    for c0, c1, depth, top in obstacles:
+        z = cam_h - dv * depth / F  # height each row sees at that depth
+        rows = (z >= 0) & (z <= top)
+        cols = slice(c0, c1 + 1)
+        d[rows, cols] = np.minimum(d[rows, cols], depth)
+    return d
+
+
+def test_the_map_of_a_real_episode_lies_on_its_walls() -> None:
+    spec = make_episodes("pointnav", "val", 1)[0]
+    world = World(spec)
+    ctrl = make_controller("pathfollower", world)
+    egomap = EgoMap()
+    egomap.reset(world.pose[:2], world.goal)
+    traj = None
+    for tick in range(300):
+        if world.done:
+            break
+        if tick % 2 == 0:
+            obs = world.observe()
+            egomap.update(obs.depth, world.pose, world.time)
+            traj = ctrl.plan(world)
+        world.step(traj)
+    walls = egomap._logodds > egomap.cfg.occupied  # the kept (wall) layer
+    assert walls.sum() > 50  # ≥ 5 m of wall
+    ys, xs = np.nonzero(walls)
+    pts = egomap._origin + (np.stack([xs, ys], 1) + 0.5) * egomap.cfg.resolution
+    scene = world.scene
+    dist = np.array([float(scene.esdf_at(p)) for p in pts])  # m to the nearest true obstacle
+    # a seen surface plus the body behind it (shadow_m): all of it on or next to a true obstacle
+    assert np.mean(dist < egomap.cfg.shadow_m + 0.15) > 0.95
+
+
+def test_the_route_goes_around_a_seen_wall() -> None:
+    egomap = EgoMap(EgoMapConfig(stretch=False))
+    pose = np.array([0.0, 0.0, 0.0])
+    goal = np.array([6.0, 0.0])
+    egomap.reset(pose[:2], goal)
+    blind = egomap.waypoint(pose)
+    assert abs(blind[1]) < 0.1 and blind[0] > 2.0  # nothing seen: straight at the goal
+    # a floor-to-ceiling wall 2 m ahead across columns 8..63 (its left end is at 1.5 m left)
+    egomap.update(frame([(8, 63, 2.0, 2.5)]), pose, 0.0)
+    wp = egomap.waypoint(pose)
+    assert wp[1] > 1.5  # around the wall's open end on the left, not through it
+    assert egomap.occupancy.sum() > 20
+
+
+def test_a_person_who_walked_away_fades_a_wall_does_not() -> None:
+    cfg = EgoMapConfig(transient_decay_s=2.0)
+    egomap = EgoMap(cfg)
+    pose = np.array([0.0, 0.0, 0.0])
+    egomap.reset(pose[:2], np.array([8.0, 0.0]))
+    person = frame([(28, 35, 1.5, 1.7)])  # 1.7 m tall, 1.5 m ahead
+    wall = frame([(0, 63, 3.0, 2.5)])
+    egomap.update(person, pose, 0.0)
+    egomap.update(person, pose, 0.1)
+    assert egomap._transient.max() > cfg.occupied and egomap._logodds.max() == 0.0
+    egomap.update(wall, np.array([0.0, 0.0, np.pi]), 0.2)  # turn around: a wall behind
+    assert egomap._logodds.max() > cfg.occupied
+    egomap.update(frame([]), np.array([0.0, 0.0, np.pi / 2]), 20.0)  # look elsewhere, 20 s on
+    assert egomap._transient.max() < cfg.occupied  # the unseen person is forgotten
+    assert egomap._logodds.max() > cfg.occupied  # the unseen wall is not
+
+
+def test_a_free_ray_clears_where_a_person_stood() -> None:
+    egomap = EgoMap()
+    pose = np.array([0.0, 0.0, 0.0])
+    egomap.reset(pose[:2], np.array([8.0, 0.0]))
+    for t in range(3):
+        egomap.update(frame([(28, 35, 1.5, 1.7)]), pose, 0.1 * t)
+    assert egomap.occupancy.any()
+    for t in range(3, 12):
+        egomap.update(frame([]), pose, 0.1 * t)  # the person left: the rays pass
+    assert not egomap.occupancy.any()
+
+
+def test_stretch_keeps_the_route_direction_at_the_remaining_length() -> None:
+    pose = np.array([0.0, 0.0, 0.0])
+    goal = np.array([6.0, 0.0])
+    near, far = EgoMap(EgoMapConfig(stretch=False)), EgoMap(EgoMapConfig(stretch=True))
+    for m in (near, far):
+        m.reset(pose[:2], goal)
+        m.update(frame([(8, 63, 2.0, 2.5)]), pose, 0.0)
+    a, b = near.waypoint(pose), far.waypoint(pose)
+    assert np.hypot(*a) == pytest.approx(near.cfg.lookahead_m, abs=0.3)
+    assert np.hypot(*b) > np.hypot(*goal)  # the route around the wall is longer than 6 m
+    cos = float(a @ b / np.hypot(*a) / np.hypot(*b))
+    assert cos > 0.999
