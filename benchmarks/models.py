@@ -1,4 +1,5 @@
-"""Model performance: planner cycle, VLM prefill/decode, streaming overhead, bridge vs prefix.
+"""Model performance: planner cycle, VLM prefill/decode, streaming overhead, bridge vs prefix, the
+s1 own-map route (EgoMap update + waypoint per plan, replayed over a real val episode).
 
     python benchmarks/models.py [--json PATH] [--repeats N]
 
@@ -29,6 +30,55 @@ def timeit(fn: Callable[[], object], repeats: int, warmup: int = 3) -> dict[str,
         "p50_ms": float(np.percentile(a, 50)),
         "p99_ms": float(np.percentile(a, 99)),
         "mean_ms": float(a.mean()),
+    }
+
+
+def route_benchmark(min_plans: int = 300) -> dict[str, dict[str, float]]:
+    """EgoMap cost per plan on the frames of val PointNav episodes (pathfollower-driven, a plan
+    every 0.1 s, until `min_plans` plans): the mean includes the route searches (every 5th plan,
+    when off the route or when blocked)."""
+    from sparkd.models.egomap import EgoMap
+    from sparkd.sim.controllers import make_controller
+    from sparkd.sim.episodes import make_episodes
+    from sparkd.sim.world import World
+
+    ts: list[float] = []
+    searches, episodes = 0, 0
+    search_pose, egomap = np.zeros(3), EgoMap()
+    for spec in make_episodes("pointnav", "val", 20):
+        world = World(spec)
+        ctrl = make_controller("pathfollower", world)
+        egomap = EgoMap()
+        egomap.reset(world.pose[:2], world.goal)
+        traj = None
+        for tick in range(600):
+            if world.done:
+                break
+            if tick % 2 == 0:
+                obs = world.observe()
+                t0 = time.perf_counter()
+                egomap.update(obs.depth, world.pose, world.time)
+                egomap.waypoint(world.pose)
+                ts.append(time.perf_counter() - t0)
+                traj = ctrl.plan(world)
+            world.step(traj)
+        searches += egomap.replans
+        episodes += 1
+        search_pose = world.pose.copy()
+        if len(ts) >= min_plans:
+            break
+    a = np.asarray(ts) * 1e3
+    per_plan = {
+        "p50_ms": float(np.percentile(a, 50)),
+        "p99_ms": float(np.percentile(a, 99)),
+        "mean_ms": float(a.mean()),
+        "plans": float(len(a)),
+        "route_searches": float(searches),
+        "episodes": float(episodes),
+    }
+    return {
+        "s1 route: map update + waypoint per plan": per_plan,
+        "s1 route: one route search": timeit(lambda: egomap.route(search_pose[:2]), 20),
     }
 
 
@@ -89,6 +139,7 @@ def main() -> int:
     for k in (1, 4, 8, 16, 32):
         h = rng.normal(size=(k, n_l, d)).astype(np.float32)
         res[f"bridge xattn k={k}"] = timeit(lambda h=h: bridge(h), args.repeats)
+    res.update(route_benchmark())
     print(f"{'benchmark':48s} {'p50 ms':>9s} {'p99 ms':>9s}  extra")
     for name, r in res.items():
         extra = {k: round(v, 3) for k, v in r.items() if k not in ("p50_ms", "p99_ms", "mean_ms")}

@@ -166,7 +166,7 @@ def _robot_frame(pose: np.ndarray, goal_xy: tuple[float, float]) -> np.ndarray:
 def main(comp: Component) -> None:
     import torch
 
-    from sparkd.models.egomap import EgoMap
+    from sparkd.models.egomap import EgoMap, EgoMapConfig
     from sparkd.models.obs import MotionHistory
     from sparkd.models.planner import FlowPlanner, PointGoal, SlotGoal
 
@@ -180,7 +180,9 @@ def main(comp: Component) -> None:
     use_route = bool(pcfg.get("route", True))
     planner = FlowPlanner.load(pcfg.get("checkpoint"))
     slots = comp.closing(SlotSource(comp))
-    egomap = EgoMap()  # the robot's own map for the point-goal route (per episode)
+    # the robot's own map for the point-goal route (per episode), with the camera's field of view
+    fov = float(dict(comp.cfg.get("sim", {})).get("fov_deg", 90.0))
+    egomap = EgoMap(EgoMapConfig(fov_deg=fov))
     map_episode: str | None = None
     comp.extra_values = lambda: {
         "models_loaded": 1.0,
