@@ -59,8 +59,8 @@ class EgoMap:
 
     def __init__(self, cfg: EgoMapConfig | None = None) -> None:
         self.cfg = cfg or EgoMapConfig()
-        self._logodds = np.zeros((1, 1), np.float32)  # walls and low furniture: kept
-        self._transient = np.zeros((1, 1), np.float32)  # person-high obstacles: fade
+        self._kept = np.zeros((1, 1), np.float32)  # walls and low furniture: kept
+        self._fading = np.zeros((1, 1), np.float32)  # person-high obstacles: fade
         self._stamp: float | None = None
         self._origin = np.zeros(2)
         self._goal = np.zeros(2)
@@ -76,20 +76,35 @@ class EgoMap:
         shape = np.ceil((hi - lo) / c.resolution).astype(int)
         self._origin = lo.astype(np.float64)
         self._goal = np.asarray(goal_xy, np.float64)
-        self._logodds = np.zeros((int(shape[1]), int(shape[0])), np.float32)
-        self._transient = np.zeros_like(self._logodds)
+        self._kept = np.zeros((int(shape[1]), int(shape[0])), np.float32)
+        self._fading = np.zeros_like(self._kept)
         self._stamp = None
         self._route = None
         self._since_route = 0
 
     @property
     def occupancy(self) -> np.ndarray:
-        """bool (H, W): cells the robot has seen occupied."""
-        return (self._logodds > self.cfg.occupied) | (self._transient > self.cfg.occupied)
+        """bool (H, W): cells the robot has seen occupied (either layer)."""
+        return self.kept | self.fading
+
+    @property
+    def kept(self) -> np.ndarray:
+        """bool (H, W): occupied in the kept layer (walls, furniture)."""
+        return self._kept > self.cfg.occupied
+
+    @property
+    def fading(self) -> np.ndarray:
+        """bool (H, W): occupied in the fading layer (person-high obstacles)."""
+        return self._fading > self.cfg.occupied
+
+    def cell_centres(self, mask: np.ndarray) -> np.ndarray:
+        """(N, 2) world x, y of the cells where `mask` (H, W) is True."""
+        ys, xs = np.nonzero(mask)
+        return self._origin + (np.stack([xs, ys], 1) + 0.5) * self.cfg.resolution
 
     def _cells(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         c = np.floor((xy - self._origin) / self.cfg.resolution).astype(np.int64)
-        h, w = self._logodds.shape
+        h, w = self._kept.shape
         ok = (c[:, 0] >= 0) & (c[:, 0] < w) & (c[:, 1] >= 0) & (c[:, 1] < h)
         return c[:, 1], c[:, 0], ok
 
@@ -97,7 +112,7 @@ class EgoMap:
         """Fold one depth frame (H, W) m, seen from pose (x, y, yaw) at clock time `stamp` (s)."""
         c = self.cfg
         if self._stamp is not None and stamp > self._stamp:
-            self._transient *= np.float32(np.exp(-(stamp - self._stamp) / c.transient_decay_s))
+            self._fading *= np.float32(np.exp(-(stamp - self._stamp) / c.transient_decay_s))
         self._stamp = stamp
         d = np.asarray(depth, np.float32)
         h, w = d.shape
@@ -131,17 +146,17 @@ class EgoMap:
         wx = pose[0] + cs * fwd - sn * lat
         wy = pose[1] + sn * fwd + cs * lat
         seen_free = np.stack([wx[free], wy[free]], 1)
-        self._add(seen_free, -c.miss, self._transient)
-        self._add(seen_free, -c.wall_miss, self._logodds)
+        self._add(seen_free, -c.miss, self._fading)
+        self._add(seen_free, -c.wall_miss, self._kept)
         # the surface and the cells behind it (an obstacle has a body; without it, the unseen
         # inside of a desk or the wall behind it reads free and the route goes through)
         behind = np.arange(0.0, c.shadow_m + 1e-9, c.resolution)
         r = np.where(hit, near, 0.0)[:, None] + behind[None, :]  # (W, B) forward distances
         ex = pose[0] + cs * r - sn * r * u[:, None]
         ey = pose[1] + sn * r + cs * r * u[:, None]
-        self._add(np.stack([ex[wall].ravel(), ey[wall].ravel()], 1), c.hit, self._logodds)
+        self._add(np.stack([ex[wall].ravel(), ey[wall].ravel()], 1), c.hit, self._kept)
         low = hit & ~wall
-        self._add(np.stack([ex[low].ravel(), ey[low].ravel()], 1), c.hit, self._transient)
+        self._add(np.stack([ex[low].ravel(), ey[low].ravel()], 1), c.hit, self._fading)
         self._since_route += 1
 
     def _add(self, xy: np.ndarray, value: float, grid: np.ndarray) -> None:

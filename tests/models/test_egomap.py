@@ -46,10 +46,8 @@ def test_the_map_of_a_real_episode_lies_on_its_walls() -> None:
             egomap.update(obs.depth, world.pose, world.time)
             traj = ctrl.plan(world)
         world.step(traj)
-    walls = egomap._logodds > egomap.cfg.occupied  # the kept (wall) layer
-    assert walls.sum() > 50  # ≥ 5 m of wall
-    ys, xs = np.nonzero(walls)
-    pts = egomap._origin + (np.stack([xs, ys], 1) + 0.5) * egomap.cfg.resolution
+    assert egomap.kept.sum() > 50  # ≥ 5 m of wall
+    pts = egomap.cell_centres(egomap.kept)
     scene = world.scene
     dist = np.array([float(scene.esdf_at(p)) for p in pts])  # m to the nearest true obstacle
     # a seen surface plus the body behind it (shadow_m): all of it on or next to a true obstacle
@@ -79,12 +77,12 @@ def test_a_person_who_walked_away_fades_a_wall_does_not() -> None:
     wall = frame([(0, 63, 3.0, 2.5)])
     egomap.update(person, pose, 0.0)
     egomap.update(person, pose, 0.1)
-    assert egomap._transient.max() > cfg.occupied and egomap._logodds.max() == 0.0
+    assert egomap.fading.any() and not egomap.kept.any()
     egomap.update(wall, np.array([0.0, 0.0, np.pi]), 0.2)  # turn around: a wall behind
-    assert egomap._logodds.max() > cfg.occupied
+    assert egomap.kept.any()
     egomap.update(frame([]), np.array([0.0, 0.0, np.pi / 2]), 20.0)  # look elsewhere, 20 s on
-    assert egomap._transient.max() < cfg.occupied  # the unseen person is forgotten
-    assert egomap._logodds.max() > cfg.occupied  # the unseen wall is not
+    assert not egomap.fading.any()  # the unseen person is forgotten
+    assert egomap.kept.any()  # the unseen wall is not
 
 
 def test_a_free_ray_clears_where_a_person_stood() -> None:
