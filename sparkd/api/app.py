@@ -302,11 +302,14 @@ def _heartbeat(
     values: dict[str, float],
 ) -> None:
     snap: dict[str, dict[str, int]] = {}
+    other: dict[str, float] = {}
     for name, value in values.items():
         kind, sep, key = name.partition("|")
         if sep and kind in ("sent", "received", "bad", "missed"):
             snap.setdefault(f"{prefix}/{key}", {})[kind] = int(value)
-    metrics.update_component(component, snap)
+        elif name != "pid":
+            other[name] = float(value)
+    metrics.update_component(component, snap, other)
 
     def apply() -> None:
         supervisor.heartbeat(component)

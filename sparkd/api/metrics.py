@@ -3,7 +3,9 @@
 Bus counters (sent / received / bad / missed per zenoh key) are not copied into prometheus
 counters as they change; a collector reads them at scrape time from the daemon's own
 `BusCounters` and from the latest counter snapshot each component process reports in its
-heartbeat, labelled by `component`. Everything else (restarts, websocket drops, latencies) is an
+heartbeat, labelled by `component`; the other values a component reports there (e.g. the
+planner's `slot_barrier_timeouts`, `route_searches`) are the gauge `sparkd_component_value`
+labelled by component and name. Everything else (restarts, websocket drops, latencies) is an
 ordinary counter or histogram registered on the same per-app registry, so two apps in one test
 process never share a metric.
 """
@@ -47,6 +49,22 @@ class _BusCollector(Collector):
             yield fam
 
 
+class _ValueCollector(Collector):
+    def __init__(self, sources: Callable[[], dict[str, dict[str, float]]]) -> None:
+        self._sources = sources
+
+    def collect(self) -> Iterator[Metric]:
+        fam = GaugeMetricFamily(
+            "sparkd_component_value",
+            "a value a component reports in its heartbeat (counters it keeps, model state)",
+            labels=["component", "name"],
+        )
+        for component, values in sorted(self._sources().items()):
+            for name, value in sorted(values.items()):
+                fam.add_metric([component, name], value)
+        yield fam
+
+
 class _ProcessCollector(Collector):
     def __init__(self, procs: Callable[[], list[tuple[str, bool, int]]]) -> None:
         self._procs = procs
@@ -66,9 +84,11 @@ class DaemonMetrics:
         self._daemon_counters = daemon_counters
         self._lock = threading.Lock()
         self._components: dict[str, BusSnapshot] = {}
+        self._values: dict[str, dict[str, float]] = {}
         self._procs: Callable[[], list[tuple[str, bool, int]]] = list
         r = self.registry
         r.register(_BusCollector(self._bus_sources))
+        r.register(_ValueCollector(self._value_sources))
         r.register(_ProcessCollector(lambda: self._procs()))
         self.restarts = Counter(
             "sparkd_process_restarts", "supervised process restarts", ["process"], registry=r
@@ -105,9 +125,17 @@ class DaemonMetrics:
     def set_process_source(self, procs: Callable[[], list[tuple[str, bool, int]]]) -> None:
         self._procs = procs
 
-    def update_component(self, component: str, snapshot: BusSnapshot) -> None:
+    def update_component(
+        self, component: str, snapshot: BusSnapshot, values: dict[str, float] | None = None
+    ) -> None:
         with self._lock:
             self._components[component] = snapshot
+            if values is not None:
+                self._values[component] = dict(values)
+
+    def _value_sources(self) -> dict[str, dict[str, float]]:
+        with self._lock:
+            return {c: dict(v) for c, v in self._values.items()}
 
     def _bus_sources(self) -> dict[str, BusSnapshot]:
         with self._lock:

@@ -229,6 +229,14 @@ class EpisodeManager:
         spec = {**req, "id": ep.id, "latency": ep.latency}
         sim_mode = self._clock.mode == "sim"
         try:
+            if ctl.task == "pointnav" and ctl.goal is None:
+                # the planner needs the goal the simulator will pick: the same seeded spec
+                from sparkd.runtime.simulator import build_spec
+
+                built = await asyncio.to_thread(build_spec, {**req, "id": ep.id})
+                goal = (float(built.goal[0]), float(built.goal[1]))
+                ctl = ctl.model_copy(update={"goal": goal})
+                req["goal"] = list(goal)  # the episode's view shows it
             self._control.put(ctl)
             self._sup.start(self._spec(SIMULATOR, ["--episode-json", json.dumps(spec)], False))
             ep.status = "running"

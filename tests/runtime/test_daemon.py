@@ -233,6 +233,30 @@ def test_episode_stream_and_remote_zenoh_subscriber(daemon: Daemon) -> None:
     assert eps[-1]["status"] == "finished" and eps[-1]["plans"] >= 1
 
 
+def test_pointnav_s1_plans_along_its_own_map(daemon: Daemon) -> None:
+    """A PointNav `s1` episode over HTTP: the planner builds its map and searches routes, and the
+    counts it keeps (route searches, slot-barrier timeouts) are on /metrics."""
+    r = daemon.http.post("/v1/episodes", json={"task": "pointnav", "method": "s1",
+                                               "scene": {"kind": "office", "seed": 1},
+                                               "max_duration_s": 3.0})  # fmt: skip
+    assert r.status_code == 201, r.text
+    url = f"ws://127.0.0.1:{daemon.port}/v1/episodes/{r.json()['id']}/stream"
+    (events,) = asyncio.run(asyncio.wait_for(_watch(url), 150))
+    assert events["end"] == 1 and events["ok"] == 1, events
+    view = daemon.http.get(f"/v1/episodes/{r.json()['id']}").json()
+    assert view["goal"] is not None  # the goal the simulator picked, which the planner got
+    value = 'component="planner",name="{}"'
+    deadline = time.monotonic() + 10.0  # the values come with the next heartbeat
+    while True:
+        text = daemon.http.get("/metrics").text
+        searches = _metric(text, "sparkd_component_value", value.format("route_searches"))
+        if searches >= 1 or time.monotonic() > deadline:
+            break
+        time.sleep(0.2)
+    assert searches >= 1, [x for x in text.splitlines() if "component_value" in x]
+    assert f"sparkd_component_value{{{value.format('slot_barrier_timeouts')}}}" in text
+
+
 def test_fifty_clients_do_not_slow_the_episode(daemon: Daemon) -> None:
     (one,) = _episode(daemon, 1, 2.0)
     many = _episode(daemon, 50, 2.0)
