@@ -90,7 +90,9 @@ def test_publisher_owns_seq_and_latest_subscriber(
     counters = BusCounters()
     sub = Subscriber(connector, key, latest=True, counters=counters)
     assert sub.latest() is None
-    pub = Publisher(listener, key, counters=counters)
+    # lossless QoS: a real-time publisher may drop on congestion (by design, when the machine
+    # is loaded), and this test is about sequence numbers and the latest value, not QoS
+    pub = Publisher(listener, key, counters=counters, realtime=False)
     time.sleep(0.3)
     sent = [pub.put(dataclasses.replace(_slots(0), k=i)) for i in range(20)]
     assert [m.seq for m in sent] == list(range(1, 21))
