@@ -42,6 +42,13 @@ class EpisodeControl(BaseModel):
     )
     latency: str = Field(default="zero", max_length=64)
     goal: tuple[float, float] | None = None  # world frame, PointNav only
+    # Sim clock: the lockstep component publishing this episode's observations during its ticks
+    # (the daemon's simulator; the others then use tick n − 1's at tick n, `runtime.peers`), or
+    # "" when the clock's driver publishes each before its tick (benchmark, external simulator).
+    obs_peer: Literal["", "simulator"] = ""
+    # The planner's noise seed for the episode (the API request's `seed`); None: derived from
+    # `episode_id` (the benchmark's ids are seeded).
+    seed: int | None = Field(default=None, ge=0, le=2**31 - 1)
 
 
 def control_key(prefix: str, robot: str) -> str:

@@ -225,6 +225,8 @@ class EpisodeManager:
             latency=ep.latency,
             goal=req.get("goal"),
             stamp=self._clock.now(),
+            obs_peer="simulator" if self._clock.mode == "sim" else "",
+            seed=int(req.get("seed", 0)),
         )
         spec = {**req, "id": ep.id, "latency": ep.latency}
         sim_mode = self._clock.mode == "sim"
@@ -237,7 +239,9 @@ class EpisodeManager:
                 goal = (float(built.goal[0]), float(built.goal[1]))
                 ctl = ctl.model_copy(update={"goal": goal})
                 req["goal"] = list(goal)  # the episode's view shows it
-            self._control.put(ctl)
+            # Stamped now: under the sim clock the simulator is a lockstep member from the next
+            # tick on (nothing awaits between here and `_drive`), which `runtime.peers` relies on.
+            self._control.put(ctl.model_copy(update={"stamp": self._clock.now()}))
             self._sup.start(self._spec(SIMULATOR, ["--episode-json", json.dumps(spec)], False))
             ep.status = "running"
             ep.started = self._clock.now()

@@ -13,13 +13,15 @@ Under the sim clock an output is released only once the clock reaches its `avail
 (start + latency-model cost), so consumers see it when a real planner would have finished. There it
 also waits, before reading slots at tick n, for the reasoner's ack of tick n − 1 (lockstep
 ordering, already in flight when tick n comes; never a reasoning cycle), so a lockstep run is the
-same under any CPU load.
+same under any CPU load. In an API episode the daemon's simulator is a lockstep peer
+(`EpisodeControl.obs_peer`): the planner then plans at tick n on the observation of tick n − 1
+(`runtime.peers.ObsFeed`) and releases each plan a tick before it is due.
 """
 
 from __future__ import annotations
 
 import logging
-import threading
+import math
 import zlib
 from collections import deque
 from typing import Any
@@ -31,12 +33,12 @@ from sparkd.bus.slot_buffer import SlotBuffer, SlotBufferError
 from sparkd.clock import LatencyModel, WallClock
 from sparkd.runtime.component import Component, run_component
 from sparkd.runtime.control import POINT_METHODS
-from sparkd.wire import BridgeSlots, ClockAck, Obs, PlanTraj
+from sparkd.runtime.peers import ObsFeed, PeerAcks
+from sparkd.wire import BridgeSlots, PlanTraj
 
 log = logging.getLogger(__name__)
 
 NAME = "planner"
-BARRIER_TIMEOUT_S = 5.0  # sim clock: longest wait for the reasoner's ack of the previous tick
 
 
 def slot_buffer_name(prefix: str, robot: str) -> str:
@@ -61,20 +63,7 @@ class SlotSource:
         self._history: deque[BridgeSlots] = deque(maxlen=64)
         # Sim clock: the reasoner's acks, seen on the same link and at the same priority as its
         # slots (Component.publisher), order them causally; see `_await_reasoner`.
-        self._reasoner_acked = -1
-        self._acked = threading.Condition()
-        self.barrier_timeouts = 0
-        if self._sim:
-            comp.closing(
-                Subscriber(
-                    comp.session,
-                    comp.keys.clock_ack("reasoner"),
-                    callback=self._on_reasoner_ack,
-                    counters=comp.counters,
-                    msg_type=ClockAck,
-                    direct=True,
-                )
-            )
+        self._acks = PeerAcks(comp, ["reasoner"]) if self._sim else None
         self._feed = comp.closing(
             Subscriber(
                 comp.session,
@@ -87,10 +76,9 @@ class SlotSource:
             )
         )
 
-    def _on_reasoner_ack(self, msg: ClockAck) -> None:
-        with self._acked:
-            self._reasoner_acked = max(self._reasoner_acked, int(msg.tick))
-            self._acked.notify_all()
+    @property
+    def barrier_timeouts(self) -> int:
+        return self._acks.timeouts if self._acks is not None else 0
 
     def _await_reasoner(self) -> None:
         """Sim clock: before reading slots at tick n, wait until the reasoner's ack of tick n − 1
@@ -99,21 +87,9 @@ class SlotSource:
         The driver sent tick n only after that ack, so the wait is short. Skipped while the
         reasoner has never acked (not part of this lockstep); a timeout is counted and logged."""
         info = self._comp.sim.last_tick if self._comp.sim is not None else None
-        if info is None:
+        if info is None or self._acks is None or self._acks.acked("reasoner") < 0:
             return
-        with self._acked:
-            if self._reasoner_acked < 0:
-                return
-            if not self._acked.wait_for(
-                lambda: self._reasoner_acked >= info.tick - 1, BARRIER_TIMEOUT_S
-            ):
-                self.barrier_timeouts += 1
-                log.warning(
-                    "tick %d: no reasoner ack of tick %d within %.1f s; slots may be late",
-                    info.tick,
-                    info.tick - 1,
-                    BARRIER_TIMEOUT_S,
-                )
+        self._acks.wait("reasoner", info.tick - 1)
 
     def _attach(self) -> None:
         now = self._wall.now()
@@ -125,11 +101,19 @@ class SlotSource:
         except (SlotBufferError, OSError, ValueError):
             self._buf = None
 
-    def read(self, now: float) -> tuple[np.ndarray, int, int, float] | None:
-        """(slots (N, d), cycle, k, stamp) of the newest version, or None."""
+    def read(
+        self, now: float, since: float = -math.inf
+    ) -> tuple[np.ndarray, int, int, float] | None:
+        """(slots (N, d), cycle, k, stamp) of the newest version computed from an observation
+        stamped at or after `since` (the episode's first: none of the episode before), or None."""
+        since -= 1e-9
         if self._sim:
             self._await_reasoner()
-            ok = [m for m in list(self._history) if m.available < now - self._dt - 1e-9]
+            ok = [
+                m
+                for m in list(self._history)
+                if m.available < now - self._dt - 1e-9 and m.obs_stamp >= since
+            ]
             if not ok:
                 return None
             m = max(ok, key=lambda x: (x.cycle, x.k))
@@ -143,9 +127,11 @@ class SlotSource:
                 self._buf.close()
                 self._buf = None
                 r = None
-            if r is not None:
+            if r is not None and r.stamp >= since:  # made (so available) after `since`
                 best = (r.value, r.cycle, r.k, r.stamp)
         msg = self._feed.latest()
+        if msg is not None and msg.obs_stamp < since:
+            msg = None
         if msg is not None and (best is None or (msg.cycle, msg.k) > (best[1], best[2])):
             best = (np.asarray(msg.slots), int(msg.cycle), int(msg.k), float(msg.available))
         return best
@@ -187,22 +173,14 @@ def main(comp: Component) -> None:
     comp.extra_values = lambda: {
         "models_loaded": 1.0,
         "slot_barrier_timeouts": float(slots.barrier_timeouts),
+        "obs_barrier_timeouts": float(obs_feed.timeouts),
         "route_searches": float(egomap.replans),
         "route_unreachable": float(egomap.unreachable),
     }
     assert comp.control is not None
     control = comp.control
 
-    obs_sub = comp.closing(  # direct: stored before a later clock tick is handled
-        Subscriber(
-            comp.session,
-            comp.keys.obs,
-            latest=True,
-            counters=comp.counters,
-            msg_type=Obs,
-            direct=True,
-        )
-    )
+    obs_feed = ObsFeed(comp)
     pub = comp.publisher(comp.keys.plan_traj)
     wall = WallClock()
     pending: deque[PlanTraj] = deque()
@@ -212,15 +190,22 @@ def main(comp: Component) -> None:
     seed = 0
     seed_episode: str | None = None
     phase_episode: str | None = None
+    episode_start = -math.inf  # stamp of the episode's first observation
     history = MotionHistory()  # the motion-aware critic's previous frame (per episode)
     for now in comp.ticks(period):
-        while pending and pending[0].available <= now + 1e-9:
+        # The daemon's simulator is a lockstep peer: a plan goes out a tick before it is due
+        # (the simulator uses it once its clock passed `available`, after this tick's ack), so
+        # it is there in time whatever the load. A driver reading plans after each tick gets
+        # them in the tick they are due.
+        early = comp.args.dt if control.latest.obs_peer else 0.0
+        while pending and pending[0].available <= now + early + 1e-9:
             pub.put(pending.popleft())
-        obs = obs_sub.latest()
+        obs = obs_feed.latest(now)
         if obs is not None and obs.episode_id != phase_episode:
             # A new episode plans on its first observation and every period from there, so its
             # plan times do not depend on the clock's history (benchmark workers run many).
             phase_episode = obs.episode_id
+            episode_start = float(obs.stamp)
             next_plan = now
             history.reset()
         if now + 1e-9 < next_plan:
@@ -251,7 +236,7 @@ def main(comp: Component) -> None:
                 target = egomap.waypoint(pose)
             goal = PointGoal(_robot_frame(obs.pose, (float(target[0]), float(target[1]))))
         else:
-            got = slots.read(now)
+            got = slots.read(now, since=episode_start)
             if got is not None and now - got[3] <= max_age:
                 value, slot_cycle, slot_k, stamp = got
                 slot_age = max(0.0, now - stamp)
@@ -265,7 +250,11 @@ def main(comp: Component) -> None:
             # process planned before (benchmark workers reuse one planner for many episodes).
             # A `#suffix` only tells repeated runs of one episode apart: same seeds.
             seed_episode = ctl.episode_id
-            seed = zlib.crc32(ctl.episode_id.split("#")[0].encode()) & 0x7FFFFFFF
+            seed = (
+                ctl.seed
+                if ctl.seed is not None
+                else zlib.crc32(ctl.episode_id.split("#")[0].encode()) & 0x7FFFFFFF
+            )
         depth = np.asarray(obs.depth, dtype=np.float32)
         prev_depth, ego = history.previous(float(obs.stamp), np.asarray(obs.pose))
         history.push(float(obs.stamp), depth, np.asarray(obs.pose))
@@ -301,7 +290,7 @@ def main(comp: Component) -> None:
             compute_s=measured,
             fallback=fallback,
         )
-        if comp.sim is not None and available > now + 1e-9:
+        if comp.sim is not None and available > now + early + 1e-9:
             pending.append(msg)
         else:
             pub.put(msg)

@@ -33,6 +33,7 @@ from sparkd.bus.slot_buffer import SlotBuffer, SlotBufferError
 from sparkd.clock import LatencyModel, WallClock
 from sparkd.runtime.component import Component, run_component
 from sparkd.runtime.control import POINT_METHODS
+from sparkd.runtime.peers import ObsFeed
 from sparkd.runtime.planner import slot_buffer_name
 from sparkd.wire import BridgeSlots, Instruction, Obs, VlmHidden, VlmToken
 
@@ -79,12 +80,15 @@ class Reasoner:
             log.warning("no shared-memory slot buffer (%s); zenoh only", e)
             self.buffer = None
         keys, c = comp.keys, comp.counters
-        self.obs = comp.closing(  # direct: stored before a later clock tick is handled
-            Subscriber(comp.session, keys.obs, latest=True, counters=c, msg_type=Obs, direct=True)
-        )
+        self.obs = ObsFeed(comp)  # the observation to use at a tick (`runtime.peers`)
         self.instr = comp.closing(
-            Subscriber(
-                comp.session, keys.instruction, latest=True, counters=c, msg_type=Instruction
+            Subscriber(  # direct: in order with the simulator's observations and acks
+                comp.session,
+                keys.instruction,
+                latest=True,
+                counters=c,
+                msg_type=Instruction,
+                direct=True,
             )
         )
         self.pub_token = comp.publisher(keys.vlm_token)
@@ -93,7 +97,9 @@ class Reasoner:
         self.frames: deque[np.ndarray] = deque(maxlen=N_FRAMES)
         self._last_obs_seq = -1
         self._cycle_obs_seq = -1  # seq of the observation the last cycle started from
-        self._episode = ""
+        self._episode = ""  # of the frames kept
+        self._ctl_episode = ""  # of the episode control last seen
+        self.discarded = 0  # outputs of an ended episode's cycle, never released
         self.cycle = 0
         self.pending: deque[Out] = deque()
         self.next_start = -1e18
@@ -106,8 +112,8 @@ class Reasoner:
             self._bridges[kind] = self._bridge_cls.load(kind=kind)
         return self._bridges[kind]
 
-    def _collect_frame(self) -> Obs | None:
-        obs = self.obs.latest()
+    def _collect_frame(self, now: float) -> Obs | None:
+        obs = self.obs.latest(now)
         if obs is None:
             return None
         if obs.episode_id != self._episode:  # new episode: old frames are another place
@@ -139,12 +145,20 @@ class Reasoner:
 
     def step(self, now: float) -> None:
         """Called every tick (sim) or every few ms (wall)."""
-        obs = self._collect_frame()
+        assert self.comp.control is not None
+        ctl = self.comp.control.latest
+        if ctl.episode_id != self._ctl_episode:
+            # A new episode starts clean: the old one's unreleased outputs are for nobody (they
+            # are counted), and its first cycle does not wait for the old one's cycle timing, so
+            # an episode's run does not depend on what this process did before.
+            self._ctl_episode = ctl.episode_id
+            self.discarded += len(self.pending)
+            self.pending.clear()
+            self.next_start = -1e18
+        obs = self._collect_frame(now)
         self.release(now)
         if self.pending or now + 1e-9 < self.next_start:
             return
-        assert self.comp.control is not None
-        ctl = self.comp.control.latest
         if ctl.method in POINT_METHODS:
             return
         instr = self.instr.latest()
@@ -262,7 +276,12 @@ def _unlink_stale(name: str) -> None:
 
 def main(comp: Component) -> None:
     r = Reasoner(comp)
-    comp.extra_values = lambda: {"models_loaded": 1.0, "cycle": float(r.cycle)}
+    comp.extra_values = lambda: {
+        "models_loaded": 1.0,
+        "cycle": float(r.cycle),
+        "obs_barrier_timeouts": float(r.obs.timeouts),
+        "outputs_discarded": float(r.discarded),
+    }
     for now in comp.ticks(0.01):
         r.step(now)
 

@@ -8,7 +8,10 @@ websocket `tick` events; at the end the episode metrics with `final = 1`. In `si
 is no planner: the final text of each reasoner cycle is parsed as a discrete action and executed
 (the robot idles while the VLM reasons). With the slot methods (`stream`, `wta`, `meanpool`) the
 robot follows the planner, and a reasoner answer whose action is "stop" ends the episode (the
-VLM decides when it has arrived, as in `single`). Under the sim clock it is a lockstep component.
+VLM decides when it has arrived, as in `single`). Under the sim clock it is a lockstep component:
+at tick n it first waits for the planner's and the reasoner's acks of tick n − 1 (they put what is
+due at n on the bus a tick early), then acts on what is available at n; the others see its
+observation of tick n at tick n + 1 (`runtime.peers`). A run is then the same under any load.
 """
 
 from __future__ import annotations
@@ -27,6 +30,7 @@ import numpy as np
 
 from sparkd.bus.pubsub import Subscriber
 from sparkd.runtime.component import Component, run_component
+from sparkd.runtime.peers import PeerAcks
 from sparkd.wire import Instruction, Metrics, Obs, PlanTraj, VlmToken
 
 log = logging.getLogger(__name__)
@@ -95,6 +99,50 @@ class Follower:
         return 0.0
 
 
+class Inbox:
+    """Plans and reasoner tokens as they arrive (on zenoh's thread), taken by the tick loop once
+    due: under the sim clock only what is available by the tick's time (senders put outputs on
+    the bus up to a tick early), in arrival order."""
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._plans: deque[PlanTraj] = deque(maxlen=16)
+        self._tokens: deque[VlmToken] = deque()
+
+    def put_plan(self, msg: PlanTraj) -> None:
+        with self._lock:
+            self._plans.append(msg)
+
+    def put_token(self, msg: VlmToken) -> None:
+        with self._lock:
+            self._tokens.append(msg)
+
+    def newest_plan(self, now: float, since: float, sim: bool) -> PlanTraj | None:
+        """The newest plan available at `now` made from an observation stamped at or after
+        `since` (the episode's start: not a plan for the episode before); older ones are
+        dropped. Sim clock: only plans made before this tick (one made in it may or may not
+        have arrived yet: it is used at the next)."""
+        with self._lock:
+            best = None
+            while self._plans:
+                p = self._plans[0]
+                if sim and (p.available > now + 1e-9 or p.stamp > now - 1e-9):
+                    break
+                self._plans.popleft()
+                if p.obs_stamp >= since - 1e-9:
+                    best = p
+            return best
+
+    def take_tokens(self, now: float, sim: bool) -> list[VlmToken]:
+        """The tokens due at `now`, in order. Sim clock: those available before `now` (one
+        available exactly at `now` may have been computed in this very tick: next tick)."""
+        with self._lock:
+            out = []
+            while self._tokens and (not sim or self._tokens[0].available < now - 1e-9):
+                out.append(self._tokens.popleft())
+            return out
+
+
 def main(comp: Component) -> None:
     from sparkd.bench.metrics import episode_metrics
     from sparkd.sim.world import World
@@ -109,36 +157,39 @@ def main(comp: Component) -> None:
     pub_obs = comp.publisher(keys.obs)
     pub_instr = comp.publisher(keys.instruction, realtime=False)
     pub_metrics = comp.publisher(keys.metrics, realtime=False)
-    plans = comp.closing(
-        Subscriber(
-            comp.session, keys.plan_traj, latest=True, counters=comp.counters, msg_type=PlanTraj
+    # Lockstep peers under the sim clock: the planner and the reasoner publish what becomes due
+    # at tick n during tick n − 1 (a tick early); once their acks of n − 1 are here, so is that.
+    peers = PeerAcks(comp, ("planner", "reasoner")) if comp.sim is not None else None
+    inbox = Inbox()
+    comp.closing(
+        Subscriber(  # direct: stored before the sender's later ack is handled
+            comp.session,
+            keys.plan_traj,
+            callback=inbox.put_plan,
+            counters=comp.counters,
+            msg_type=PlanTraj,
+            direct=True,
         )
     )
-    actions: deque[str] = deque(maxlen=4)
-    text: list[str] = []
-    vlm_stop = threading.Event()  # a slot method's reasoner answered "stop"
-
-    def on_token(msg: VlmToken) -> None:
-        text.append(msg.text)
-        if msg.final:
-            answer = " ".join(text)
-            text.clear()
-            if method == "single":
-                actions.append(answer)
-            elif says_stop(answer):
-                vlm_stop.set()
-
     if method in VLM_METHODS:
         comp.closing(
             Subscriber(
                 comp.session,
                 keys.vlm_token,
-                callback=on_token,
+                callback=inbox.put_token,
                 counters=comp.counters,
                 msg_type=VlmToken,
+                direct=True,
             )
         )
-    comp.extra_values = lambda: {"models_loaded": 1.0}
+    actions: deque[str] = deque(maxlen=4)
+    text: list[str] = []
+    vlm_stop = False  # a slot method's reasoner answered "stop"
+    plan: PlanTraj | None = None  # the newest plan whose `available` time has come
+    comp.extra_values = lambda: {
+        "models_loaded": 1.0,
+        "barrier_timeouts": float(peers.timeouts if peers is not None else 0),
+    }
     follow = Follower(ttl)
     instruction = spec.instruction or (
         f"Go to the point {spec.goal[0]:.1f}, {spec.goal[1]:.1f}."
@@ -155,14 +206,31 @@ def main(comp: Component) -> None:
         if now - last_instr >= 1.0:  # republished: late joiners (a restarted reasoner) get it
             pub_instr.put(Instruction(stamp=now, episode_id=spec.episode_id, text=instruction))
             last_instr = now
+        # -- what the others made available by now ------------------------------------------
+        if peers is not None and comp.sim is not None and frame > 0:
+            tick = comp.sim.last_tick
+            if tick is not None:
+                for peer in ("planner", "reasoner"):
+                    peers.wait(peer, tick.tick - 1)
+        sim = comp.sim is not None
+        plan = inbox.newest_plan(now, t0, sim) or plan
+        for tok in inbox.take_tokens(now, sim):
+            text.append(tok.text)
+            if tok.final:
+                answer = " ".join(text)
+                text.clear()
+                if method == "single":
+                    actions.append(answer)
+                elif says_stop(answer):
+                    vlm_stop = True
         # -- act ----------------------------------------------------------------------------
-        if vlm_stop.is_set() and not world.done:
+        if vlm_stop and not world.done:
             world.stop()  # the VLM's "stop" ends a slot method's episode too
         if world.time <= t + 1e-9 and frame > 0 and not world.done:
             if method == "single":
                 act_single(world, actions, dt)
             else:
-                follow_plan(world, follow, plans.latest(), now, dt)
+                follow_plan(world, follow, plan, now, dt)
         # -- observe ------------------------------------------------------------------------
         if frame == 0 or world.time <= t + dt + 1e-9:
             o = world.observe()
@@ -255,7 +323,10 @@ def follow_plan(
         if record and (plan.slot_cycle, plan.slot_k) != f.last_slot and plan.slot_k >= 0:
             f.last_slot = (plan.slot_cycle, plan.slot_k)
             lat = max(0.0, plan.available - plan.obs_stamp) + max(0.0, plan.slot_age)
-            world.record_update(lat, f.disp(world.pedestrian_states()[:, :2], now - lat))
+            disp = f.disp(world.pedestrian_states()[:, :2], now - lat)
+            # rounded to µs / µm like the benchmark's: the same whatever clock time the episode
+            # started at (differences of large clock values carry float noise)
+            world.record_update(round(lat, 6), round(disp, 6))
         world.step(f.traj, dt, anchor=f.anchor(plan.obs_stamp))
         return True
     fresh = f.plan is not None and now - f.plan.available <= f.ttl + 1e-9

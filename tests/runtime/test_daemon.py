@@ -257,6 +257,47 @@ def test_pointnav_s1_plans_along_its_own_map(daemon: Daemon) -> None:
     assert f"sparkd_component_value{{{value.format('slot_barrier_timeouts')}}}" in text
 
 
+def _run_to_end(daemon: Daemon, req: dict[str, Any]) -> dict[str, Any]:
+    r = daemon.http.post("/v1/episodes", json=req)
+    assert r.status_code == 201, r.text
+    rec = Recorder(f"ws://127.0.0.1:{daemon.port}/v1/episodes/{r.json()['id']}/stream")
+    asyncio.run(asyncio.wait_for(rec.run(), 300))
+    (end,) = rec.of("end")
+    assert end["status"] == "finished", end
+    poses = [tuple(e["pose"]) for e in rec.of("tick")]
+    return {"metrics": end["metrics"], "ticks": end["ticks"], "tokens": end["tokens"],
+            "plans": end["plans"], "poses": poses}  # fmt: skip
+
+
+BUSY = "import time\nt = time.monotonic() + 600\nwhile time.monotonic() < t: pass"
+
+
+@pytest.mark.parametrize("method", ["stream", "s1"])
+def test_sim_episode_is_the_same_under_cpu_load(daemon: Daemon, method: str) -> None:
+    """An API episode under the sim clock is a function of its request: run idle, then again
+    with two busy processes competing for the cores (the reasoner, planner and simulator
+    processes then race each other on every tick), it ends the same, pose for pose."""
+    task = "pointnav" if method == "s1" else "vln"
+    req = {"task": task, "scene": {"kind": "office", "seed": 3}, "method": method,
+           "max_duration_s": 4.0, "seed": 7}  # fmt: skip
+    idle = _run_to_end(daemon, req)
+    busy = [subprocess.Popen([sys.executable, "-c", BUSY]) for _ in range(2)]
+    try:
+        loaded = _run_to_end(daemon, req)
+    finally:
+        for p in busy:
+            p.kill()
+            p.wait()
+    assert idle["ticks"] >= 40 and idle["plans"] >= 10, idle  # precondition: it did something
+    assert len(set(idle["poses"])) > 5, "the robot never moved: nothing to compare"
+    # (the daemon's own counts of tokens and plans received are not part of the run: one sent
+    # in the final tick may come after the end)
+    assert loaded["ticks"] == idle["ticks"] and loaded["poses"] == idle["poses"]
+    diff = {k: (v, loaded["metrics"].get(k)) for k, v in idle["metrics"].items()
+            if loaded["metrics"].get(k) != v}  # fmt: skip
+    assert not diff, diff
+
+
 def test_fifty_clients_do_not_slow_the_episode(daemon: Daemon) -> None:
     (one,) = _episode(daemon, 1, 2.0)
     many = _episode(daemon, 50, 2.0)

@@ -88,7 +88,7 @@ def test_late_slot_is_waited_for_not_missed(sessions: tuple[Any, Any]) -> None:
     time.sleep(0.3)  # subscriptions propagated
     try:
         acks.put(ClockAck(stamp=DT, tick=1, component="reasoner"))  # the reasoner takes part
-        _wait(lambda: src._reasoner_acked == 1)
+        _wait(lambda: src._acks is not None and src._acks.acked("reasoner") == 1)
         # Tick 3 is here, but the reasoner's output of tick 2 (available at t = 0.1, usable from
         # t = 0.15 + dt) and its ack of tick 2 are still on their way.
         now = 3 * DT + 0.02
