@@ -296,6 +296,12 @@ def test_sim_episode_is_the_same_under_cpu_load(daemon: Daemon, method: str) -> 
     diff = {k: (v, loaded["metrics"].get(k)) for k, v in idle["metrics"].items()
             if loaded["metrics"].get(k) != v}  # fmt: skip
     assert not diff, diff
+    # the lockstep barriers never had to give up (a timeout would mean a late input was used)
+    text = daemon.http.get("/metrics").text
+    for comp in ("planner", "reasoner"):
+        labels = f'component="{comp}",name="obs_barrier_timeouts"'
+        assert f"sparkd_component_value{{{labels}}}" in text, comp
+        assert _metric(text, "sparkd_component_value", labels) == 0.0, comp
 
 
 def test_fifty_clients_do_not_slow_the_episode(daemon: Daemon) -> None:
