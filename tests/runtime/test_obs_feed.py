@@ -10,17 +10,13 @@ made to arrive late."""
 
 from __future__ import annotations
 
-import socket
 import threading
 import time
-from collections.abc import Iterator
 from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
-import pytest
 
-from sparkd.bus import BusSettings, open_session
 from sparkd.bus.counters import BusCounters
 from sparkd.bus.pubsub import Publisher
 from sparkd.clock import SimClock
@@ -30,23 +26,6 @@ from sparkd.wire import ClockAck, ClockTick, KeySpace, Obs
 
 DT = 0.05
 KEYS = KeySpace(prefix="sparkd", robot="obsfeed")
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
-
-
-@pytest.fixture
-def sessions() -> Iterator[tuple[Any, Any]]:
-    endpoint = f"tcp/127.0.0.1:{_free_port()}"
-    hub = open_session(BusSettings(listen=[endpoint]))  # the daemon (clock) and the simulator
-    consumer = open_session(BusSettings(connect=[endpoint]))  # the reasoner or the planner
-    time.sleep(0.3)  # links up
-    yield hub, consumer
-    consumer.close()
-    hub.close()
 
 
 def _component(session: Any, obs_peer: str) -> Any:
@@ -86,8 +65,10 @@ def _tick(pub: Publisher, comp: Any, n: int) -> None:
     _wait(lambda: comp.sim.last_tick is not None and comp.sim.last_tick.tick == n)
 
 
-def test_peer_observation_of_the_previous_tick_is_waited_for(sessions: tuple[Any, Any]) -> None:
-    hub, session = sessions
+def test_peer_observation_of_the_previous_tick_is_waited_for(
+    loopback_sessions: tuple[Any, Any],
+) -> None:
+    hub, session = loopback_sessions
     comp = _component(session, "simulator")
     feed = ObsFeed(comp)
     ticks = Publisher(hub, KEYS.clock, realtime=False)
@@ -121,9 +102,9 @@ def test_peer_observation_of_the_previous_tick_is_waited_for(sessions: tuple[Any
 
 
 def test_driver_observation_is_used_in_its_tick_without_waiting(
-    sessions: tuple[Any, Any],
+    loopback_sessions: tuple[Any, Any],
 ) -> None:
-    hub, session = sessions
+    hub, session = loopback_sessions
     comp = _component(session, "")  # the benchmark worker publishes before each tick
     feed = ObsFeed(comp)
     ticks = Publisher(hub, KEYS.clock, realtime=False)
@@ -141,8 +122,10 @@ def test_driver_observation_is_used_in_its_tick_without_waiting(
             x.close()
 
 
-def test_a_peer_that_never_acks_times_out_and_is_counted(sessions: tuple[Any, Any]) -> None:
-    _, session = sessions
+def test_a_peer_that_never_acks_times_out_and_is_counted(
+    loopback_sessions: tuple[Any, Any],
+) -> None:
+    _, session = loopback_sessions
     comp = _component(session, "simulator")
     acks = PeerAcks(comp, ["simulator"])
     t0 = time.monotonic()

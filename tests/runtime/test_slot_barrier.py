@@ -7,17 +7,13 @@ arrive late (what CPU load did to a benchmark run)."""
 
 from __future__ import annotations
 
-import socket
 import threading
 import time
-from collections.abc import Iterator
 from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
-import pytest
 
-from sparkd.bus import BusSettings, open_session
 from sparkd.bus.counters import BusCounters
 from sparkd.bus.pubsub import Publisher
 from sparkd.clock import SimClock
@@ -26,23 +22,6 @@ from sparkd.wire import BridgeSlots, ClockAck, ClockTick, KeySpace
 
 DT = 0.05
 KEYS = KeySpace(prefix="sparkd", robot="barrier")
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
-
-
-@pytest.fixture
-def sessions() -> Iterator[tuple[Any, Any]]:
-    endpoint = f"tcp/127.0.0.1:{_free_port()}"
-    hub = open_session(BusSettings(listen=[endpoint]))  # the clock owner (worker / daemon)
-    planner = open_session(BusSettings(connect=[endpoint]))
-    time.sleep(0.3)  # links up
-    yield hub, planner
-    planner.close()
-    hub.close()
 
 
 def _planner_side(session: Any) -> tuple[SimClock, SlotSource]:
@@ -79,8 +58,8 @@ def _wait(pred: Any, timeout: float = 5.0) -> None:
         time.sleep(0.01)
 
 
-def test_late_slot_is_waited_for_not_missed(sessions: tuple[Any, Any]) -> None:
-    hub, planner_session = sessions
+def test_late_slot_is_waited_for_not_missed(loopback_sessions: tuple[Any, Any]) -> None:
+    hub, planner_session = loopback_sessions
     sim, src = _planner_side(planner_session)
     ticks = Publisher(hub, KEYS.clock, realtime=False)
     acks = Publisher(hub, KEYS.clock_ack("reasoner"), realtime=False)
@@ -112,8 +91,8 @@ def test_late_slot_is_waited_for_not_missed(sessions: tuple[Any, Any]) -> None:
             x.close()
 
 
-def test_no_wait_without_a_reasoner_in_the_lockstep(sessions: tuple[Any, Any]) -> None:
-    hub, planner_session = sessions
+def test_no_wait_without_a_reasoner_in_the_lockstep(loopback_sessions: tuple[Any, Any]) -> None:
+    hub, planner_session = loopback_sessions
     sim, src = _planner_side(planner_session)
     ticks = Publisher(hub, KEYS.clock, realtime=False)
     time.sleep(0.3)
