@@ -30,6 +30,7 @@ import numpy as np
 
 from sparkd.bus.pubsub import Subscriber
 from sparkd.runtime.component import Component, run_component
+from sparkd.runtime.control import POINT_METHODS
 from sparkd.runtime.peers import PeerAcks
 from sparkd.wire import Instruction, Metrics, Obs, PlanTraj, VlmToken
 
@@ -78,8 +79,11 @@ def build_spec(req: dict[str, Any]) -> Any:
 class Follower:
     """Trajectory following with TTL, and the staleness bookkeeping of guidance updates."""
 
-    def __init__(self, ttl: float) -> None:
+    def __init__(self, ttl: float, *, every_plan: bool = False) -> None:
         self.ttl = ttl
+        # guidance updates (DESIGN §6): each plan (PointNav: the planner is the guidance), or
+        # each new slot version a plan used (the slot methods)
+        self.every_plan = every_plan
         self.plan: PlanTraj | None = None
         self.traj: np.ndarray | None = None  # same object while the plan is unchanged
         self.poses: deque[tuple[float, np.ndarray]] = deque(maxlen=256)  # (obs stamp, pose)
@@ -190,7 +194,7 @@ def main(comp: Component) -> None:
         "models_loaded": 1.0,
         "barrier_timeouts": float(peers.timeouts if peers is not None else 0),
     }
-    follow = Follower(ttl)
+    follow = Follower(ttl, every_plan=method in POINT_METHODS)
     instruction = spec.instruction or (
         f"Go to the point {spec.goal[0]:.1f}, {spec.goal[1]:.1f}."
         if spec.task == "pointnav"
@@ -320,7 +324,8 @@ def follow_plan(
     ):
         f.plan = plan
         f.traj = np.asarray(plan.traj, np.float64).copy()
-        if record and (plan.slot_cycle, plan.slot_k) != f.last_slot and plan.slot_k >= 0:
+        new_slot = (plan.slot_cycle, plan.slot_k) != f.last_slot and plan.slot_k >= 0
+        if record and (f.every_plan or new_slot):
             f.last_slot = (plan.slot_cycle, plan.slot_k)
             lat = max(0.0, plan.available - plan.obs_stamp) + max(0.0, plan.slot_age)
             disp = f.disp(world.pedestrian_states()[:, :2], now - lat)

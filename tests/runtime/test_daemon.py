@@ -290,6 +290,8 @@ def test_sim_episode_is_the_same_under_cpu_load(daemon: Daemon, method: str) -> 
             p.wait()
     assert idle["ticks"] >= 40 and idle["plans"] >= 10, idle  # precondition: it did something
     assert len(set(idle["poses"])) > 5, "the robot never moved: nothing to compare"
+    # guidance updates were recorded (s1: every plan), a tick of observation lag at least
+    assert idle["metrics"]["lat_avg"] >= DT - 1e-9, idle["metrics"]
     # (the daemon's own counts of tokens and plans received are not part of the run: one sent
     # in the final tick may come after the end)
     assert loaded["ticks"] == idle["ticks"] and loaded["poses"] == idle["poses"]
