@@ -166,6 +166,7 @@ def main(comp: Component) -> None:
     use_route = bool(pcfg.get("route", True))
     planner = FlowPlanner.load(pcfg.get("checkpoint"))
     slots = comp.closing(SlotSource(comp))
+    obs_feed = ObsFeed(comp)
     # the robot's own map for the point-goal route (per episode), with the camera's field of view
     fov = float(dict(comp.cfg.get("sim", {})).get("fov_deg", 90.0))
     egomap = EgoMap(EgoMapConfig(fov_deg=fov))
@@ -180,7 +181,6 @@ def main(comp: Component) -> None:
     assert comp.control is not None
     control = comp.control
 
-    obs_feed = ObsFeed(comp)
     pub = comp.publisher(comp.keys.plan_traj)
     wall = WallClock()
     pending: deque[PlanTraj] = deque()

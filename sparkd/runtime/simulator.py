@@ -110,7 +110,7 @@ class Inbox:
 
     def __init__(self) -> None:
         self._lock = threading.Lock()
-        self._plans: deque[PlanTraj] = deque(maxlen=16)
+        self._plans: deque[PlanTraj] = deque()  # emptied every tick up to what is due
         self._tokens: deque[VlmToken] = deque()
 
     def put_plan(self, msg: PlanTraj) -> None:
