@@ -47,6 +47,9 @@ class EgoMapConfig:
     occupied: float = 0.5  # log-odds above which a cell blocks the route
     shadow_m: float = 0.4  # cells this far behind a seen surface count as its body
     inflate_m: float = 0.3  # robot radius + margin
+    # when no route exists at `inflate_m` (a narrow door closed by the inflation of a noisy map),
+    # search again at this inflation before falling back to the goal point; None = no retry
+    fallback_inflate_m: float | None = None
     lookahead_m: float = 2.5
     # the planner's goal: the waypoint's direction at the remaining route length (True), so the
     # goal-distance features it was trained on stay true, or the waypoint itself (False)
@@ -168,15 +171,15 @@ class EgoMap:
         v = grid.reshape(-1)
         v[flat] = np.clip(v[flat] + value, *self.cfg.clamp)
 
-    def _free(self, pose_xy: np.ndarray) -> np.ndarray:
+    def _free(self, pose_xy: np.ndarray, inflate_m: float) -> np.ndarray:
         c = self.cfg
         occ = self.occupancy
         if not occ.any():
             return np.ones_like(occ)
-        clear = ndimage.distance_transform_edt(~occ) * c.resolution > c.inflate_m
+        clear = ndimage.distance_transform_edt(~occ) * c.resolution > inflate_m
         # the robot's own and the goal's surroundings stay passable (it stands there; the goal
         # may sit next to furniture closer than the inflation)
-        k = max(1, round(c.inflate_m / c.resolution))
+        k = max(1, round(inflate_m / c.resolution))
         for p in (pose_xy, self._goal):
             r, col, ok = self._cells(np.asarray(p, np.float64)[None])
             if ok[0]:
@@ -187,13 +190,18 @@ class EgoMap:
     def route(self, pose_xy: np.ndarray) -> np.ndarray | None:
         """(P, 2) shortest route from pose_xy to the goal through the map, or None."""
         c = self.cfg
-        free = self._free(pose_xy)
-        field = geodesic_field(free, self._origin, c.resolution, self._goal)
-        try:
-            path = descend_path(field, free, self._origin, c.resolution, pose_xy, self._goal, 0.25)
-        except ValueError:
-            return None
-        return path
+        for inflate in (c.inflate_m, c.fallback_inflate_m):
+            if inflate is None:
+                break
+            free = self._free(pose_xy, inflate)
+            field = geodesic_field(free, self._origin, c.resolution, self._goal)
+            try:
+                return descend_path(
+                    field, free, self._origin, c.resolution, pose_xy, self._goal, 0.25
+                )
+            except ValueError:
+                continue
+        return None
 
     def waypoint(self, pose: np.ndarray) -> np.ndarray:
         """World (2,): the point `lookahead_m` along the route (the goal itself when nearer)."""

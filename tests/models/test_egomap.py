@@ -109,3 +109,23 @@ def test_stretch_keeps_the_route_direction_at_the_remaining_length() -> None:
     assert np.hypot(*b) > np.hypot(*goal)  # the route around the wall is longer than 6 m
     cos = float(a @ b / np.hypot(*a) / np.hypot(*b))
     assert cos > 0.999
+
+
+def test_a_narrow_gap_is_searched_again_at_the_fallback_inflation() -> None:
+    # a wall across the map at x = 0 with a 0.6 m gap (free cells |y| <= 0.25): clear of it by
+    # > 0.35 m nowhere, by > 0.2 m in the gap's middle, so only the fallback finds the way through
+    def mapped(cfg: EgoMapConfig) -> EgoMap:
+        egomap = EgoMap(cfg)
+        egomap.reset(np.array([-2.0, 0.0]), np.array([2.0, 0.0]))
+        wall = egomap.cell_centres(np.ones_like(egomap.occupancy))
+        cells = (np.abs(wall[:, 0]) < 0.1) & (np.abs(wall[:, 1]) > 0.28)
+        egomap._add(wall[cells], 3.0, egomap._kept)
+        return egomap
+
+    strict = mapped(EgoMapConfig(inflate_m=0.35))
+    assert strict.route(np.array([-2.0, 0.0])) is None
+    loose = mapped(EgoMapConfig(inflate_m=0.35, fallback_inflate_m=0.2))
+    path = loose.route(np.array([-2.0, 0.0]))
+    assert path is not None
+    crossing = path[np.argmin(np.abs(path[:, 0]))]
+    assert abs(crossing[0]) < 0.15 and abs(crossing[1]) < 0.3
