@@ -6,6 +6,8 @@ for the message transports, raw into the slot buffer for shared memory. Transpor
 * ``shm``       — sparkd's seqlock slot buffer (reader polls the sequence word)
 * ``zenoh``     — sparkd Publisher/Subscriber: express, DROP, REAL_TIME, loopback TCP, explicit
                   endpoints, decoded by ``sparkd.wire.decode`` in the subscriber callback
+* ``zenoh_unix`` — the same over a Unix domain socket (``unixsock-stream/PATH``), zenoh's
+                  same-host link
 * ``websocket`` — openpi-style: ``websockets`` asyncio server, msgpack binary frames
 * ``grpc``      — LeRobot-style client streaming over grpcio (generic handler, raw bytes, no
                   protoc), the same msgpack payload (never pickle)
@@ -21,7 +23,7 @@ JSON schema (``--json PATH``)::
     {"machine": {...}, "config": {...},
      "shm":   {"8x256": {"p50_ms", "p99_ms", "mean_ms", "n", "rate_hz", "dropped"}, "8x4096": {...},
                "p50_ms", "p99_ms", "rate_hz"},       # top level = the 8x4096 case
-     "zenoh": {...}, "websocket": {...}, "grpc": {...}}
+     "zenoh": {...}, "zenoh_unix": {...}, "websocket": {...}, "grpc": {...}}
 
 Run: ``python benchmarks/transport.py --json out.json`` (≈ 40-60 s on a 2-core machine).
 """
@@ -49,7 +51,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 SIZES = {"8x256": (8, 256), "8x4096": (8, 4096)}
-TRANSPORTS = ("shm", "zenoh", "websocket", "grpc")
+TRANSPORTS = ("shm", "zenoh", "zenoh_unix", "websocket", "grpc")
 WARMUP, LATENCY, FLOOD, END = 0, 1, 2, 3  # phase, carried in the message's cycle field
 GRPC_METHOD = "/sparkd.bench.Transport/Stream"
 DIRECT = os.environ.get("SPARKD_BENCH_ZENOH_DIRECT", "0") == "1"  # 1: decode on zenoh's thread
@@ -127,7 +129,7 @@ def reader_main(transport: str, shape: tuple[int, int], addr: str, ready: Any, o
     rec = _Recorder()
     if transport == "shm":
         _read_shm(addr, rec, ready)
-    elif transport == "zenoh":
+    elif transport.startswith("zenoh"):
         _read_zenoh(addr, rec, ready)
     elif transport == "websocket":
         asyncio.run(_read_ws(addr, rec, ready))
@@ -253,7 +255,7 @@ def _writer(
         info["write_rate_hz"] = n_flood / (t1 - t0)
         buf.close()
         return info
-    if transport == "zenoh":
+    if transport.startswith("zenoh"):
         import zenoh
 
         from sparkd.bus import BusSettings, open_session
@@ -305,6 +307,8 @@ def run_case(transport: str, size: str, args: argparse.Namespace) -> dict[str, A
         addr = shm.name
     elif transport == "zenoh":
         addr = f"tcp/127.0.0.1:{_free_port()}"
+    elif transport == "zenoh_unix":
+        addr = f"unixsock-stream//tmp/sparkd-bench-{uuid.uuid4().hex[:8]}.sock"
     else:
         addr = str(_free_port())
     reader = ctx.Process(target=reader_main, args=(transport, shape, addr, ready, out))
