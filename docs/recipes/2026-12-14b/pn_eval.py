@@ -1,0 +1,44 @@
+"""python docs/recipes/2026-12-14b/pn_eval.py N OFFSET OUT [SPLIT] [critic=PATH] [fallback=M] [select=random]
+
+`docs/recipes/2026-12-14/pointnav_route.py route` (shipped s1: own-map route, critic veto +
+planner medoid, in-process `run_pointnav`, idealized) with a candidate critic checkpoint and/or
+the EgoMap's fallback inflation. SPLIT defaults to val; test only for one-shot measurements.
+"""
+
+import json
+import sys
+import time
+
+import torch
+
+from sparkd.models.egomap import EgoMapConfig
+from sparkd.models.planner import FlowPlanner
+from sparkd.sim.episodes import make_episodes
+from sparkd.train.evaluate import run_pointnav, summarize
+
+torch.set_num_threads(1)
+n, off, out = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
+rest = sys.argv[4:]
+split = rest.pop(0) if rest and "=" not in rest[0] else "val"
+opt = dict(a.split("=", 1) for a in rest)
+planner = FlowPlanner.load(None, opt.get("critic") or None)
+fb = float(opt["fallback"]) if "fallback" in opt else None
+route = EgoMapConfig(fallback_inflate_m=fb)
+select = opt.get("select", "critic")
+specs = make_episodes("pointnav", split, n, seed_offset=off)
+rows = []
+t0 = time.monotonic()
+for i, spec in enumerate(specs):
+    r = run_pointnav(spec, planner, select=select, route=route)
+    rows.append(r)
+    print(off + i, int(r.success), int(r.collision), round(r.geodesic_end, 2), r.end_reason,
+          round(r.stuck_s, 1), flush=True)  # fmt: skip
+res = summarize(rows)
+res.update(split=split, offset=off, options=opt, eval_s=round(time.monotonic() - t0, 1))
+res["per_ep"] = [
+    [int(r.success), int(r.collision), round(r.geodesic_end, 3), r.end_reason, r.stuck_s]
+    for r in rows
+]
+with open(out, "w") as f:
+    json.dump(res, f, indent=1)
+print(json.dumps({k: v for k, v in res.items() if k != "per_ep"}), flush=True)
