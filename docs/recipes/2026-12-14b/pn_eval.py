@@ -1,8 +1,10 @@
-"""python docs/recipes/2026-12-14b/pn_eval.py N OFFSET OUT [SPLIT] [critic=PATH] [fallback=M] [select=random]
+"""python docs/recipes/2026-12-14b/pn_eval.py N OFFSET OUT [SPLIT] [critic=PATH] [fallback=M]
+    [select=random] [nc=K]
 
 `docs/recipes/2026-12-14/pointnav_route.py route` (shipped s1: own-map route, critic veto +
-planner medoid, in-process `run_pointnav`, idealized) with a candidate critic checkpoint and/or
-the EgoMap's fallback inflation. SPLIT defaults to val; test only for one-shot measurements.
+planner medoid, in-process `run_pointnav`, idealized) with a candidate critic checkpoint, the
+EgoMap's fallback inflation and/or K flow candidates per plan instead of 16. SPLIT defaults to
+val; test only for one-shot measurements.
 """
 
 import json
@@ -25,6 +27,9 @@ planner = FlowPlanner.load(None, opt.get("critic") or None)
 fb = float(opt["fallback"]) if "fallback" in opt else None
 route = EgoMapConfig(fallback_inflate_m=fb)
 select = opt.get("select", "critic")
+if "nc" in opt:
+    plan, nc = planner.plan, int(opt["nc"])
+    planner.plan = lambda *a, **k: plan(*a, **{**k, "n_candidates": nc})  # type: ignore[method-assign]
 specs = make_episodes("pointnav", split, n, seed_offset=off)
 rows = []
 t0 = time.monotonic()
