@@ -1,9 +1,10 @@
 """python docs/recipes/2026-12-14b/pn_eval.py N OFFSET OUT [SPLIT] [critic=PATH] [fallback=M]
-    [select=random] [nc=K]
+    [select=random] [nc=K] [gain=G]
 
 `docs/recipes/2026-12-14/pointnav_route.py route` (shipped s1: own-map route, critic veto +
 planner medoid, in-process `run_pointnav`, idealized) with a candidate critic checkpoint, the
-EgoMap's fallback inflation and/or K flow candidates per plan instead of 16. SPLIT defaults to
+EgoMap's fallback inflation, K flow candidates per plan instead of 16 and/or τ* executed G
+times as fast (its robot-frame waypoints scaled by G; the robot still clamps to v_max). SPLIT defaults to
 val; test only for one-shot measurements.
 """
 
@@ -30,6 +31,18 @@ select = opt.get("select", "critic")
 if "nc" in opt:
     plan, nc = planner.plan, int(opt["nc"])
     planner.plan = lambda *a, **k: plan(*a, **{**k, "n_candidates": nc})  # type: ignore[method-assign]
+if "gain" in opt:
+    import dataclasses
+
+    base_plan, gain = planner.plan, float(opt["gain"])
+
+    def scaled(*a, **k):  # type: ignore[no-untyped-def]
+        res = base_plan(*a, **k)
+        traj = res.traj.copy()
+        traj[:, :2] *= gain
+        return dataclasses.replace(res, traj=traj)
+
+    planner.plan = scaled  # type: ignore[method-assign]
 specs = make_episodes("pointnav", split, n, seed_offset=off)
 rows = []
 t0 = time.monotonic()
