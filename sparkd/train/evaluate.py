@@ -9,6 +9,7 @@ acts on growing prefixes exactly as `stream` does.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -16,7 +17,7 @@ import numpy as np
 
 from sparkd.models.bridge import LatentBridge
 from sparkd.models.egomap import EgoMap, EgoMapConfig
-from sparkd.models.planner import FlowPlanner, PointGoal, SlotGoal
+from sparkd.models.planner import FlowPlanner, PlanResult, PointGoal, SlotGoal
 from sparkd.models.vlm import VlmReasoner
 
 PLAN_EVERY = 2  # ticks (0.1 s)
@@ -64,14 +65,20 @@ def run_pointnav(
     select: str = "critic",
     controller: str | None = None,
     route: EgoMapConfig | None = None,
+    on_plan: Callable[[Any, Any, PlanResult, int], np.ndarray | None] | None = None,
+    world_settings: Any = None,
 ) -> EpisodeResult:
-    """`route`: steer the planner through waypoints on the robot's own map (`EgoMap`)."""
+    """`route`: steer the planner through waypoints on the robot's own map (`EgoMap`).
+
+    `on_plan(world, obs, result, tick)`, called after every plan (diagnostics and data
+    collection): may record what it likes, return the (H, 3) trajectory to execute instead of τ*,
+    or end the episode (`world.stop()`). `world_settings`: a `WorldSettings` other than the default (e.g. for training data)."""
     from sparkd.models.obs import MotionHistory
     from sparkd.sim.controllers import make_controller
     from sparkd.sim.robot import world_to_robot
     from sparkd.sim.world import World
 
-    world = World(spec)
+    world = World(spec, world_settings)
     ctrl = make_controller(controller, world) if controller else None
     history = MotionHistory()
     egomap = EgoMap(route) if route is not None else None
@@ -95,7 +102,7 @@ def run_pointnav(
                     g = world_to_robot(world.pose, egomap.waypoint(world.pose))
                 prev_depth, ego = history.previous(world.time, world.pose)
                 history.push(world.time, obs.depth, world.pose)
-                traj = planner.plan(
+                res = planner.plan(
                     obs.rgb,
                     obs.depth,
                     PointGoal(g),
@@ -103,7 +110,14 @@ def run_pointnav(
                     select=select,  # type: ignore[arg-type]
                     prev_depth=prev_depth,
                     ego=ego,
-                ).traj
+                )
+                traj = res.traj
+                if on_plan is not None:
+                    override = on_plan(world, obs, res, tick)
+                    if world.done:  # the hook ended the episode
+                        break
+                    if override is not None:
+                        traj = override
         world.step(traj)
         tick += 1
     return _result(world)

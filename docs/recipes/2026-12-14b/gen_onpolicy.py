@@ -1,7 +1,7 @@
 """python docs/recipes/2026-12-14b/gen_onpolicy.py N OFFSET OUT [DISTRACTED_SHARE]
 
-On-policy critic data from the shipped `s1` itself (own-map route, critic veto + planner medoid,
-exactly `run_pointnav`'s loop) on TRAIN PointNav episodes (seeds lo+OFFSET …), with a larger
+On-policy critic data from the shipped `s1` itself (own-map route, critic veto + planner medoid:
+`run_pointnav` with the route) on TRAIN PointNav episodes (seeds lo+OFFSET …), with a larger
 share of distracted pedestrians (default 0.5, the benchmark's is 0.15) so that walkers closing in
 on the robot — where the shipped critic ranks a wait above the escapes the flow proposes — are
 common. Every 0.5 s: the observation, the planner's own 16 candidates and their privileged
@@ -12,70 +12,54 @@ import json
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import torch
 
-from sparkd.models.egomap import EgoMap, EgoMapConfig
-from sparkd.models.obs import MotionHistory
-from sparkd.models.planner import FlowPlanner, PointGoal
+from sparkd.models.egomap import EgoMapConfig
+from sparkd.models.planner import FlowPlanner, PlanResult
 from sparkd.sim.config import SimSettings
 from sparkd.sim.episodes import make_episodes
-from sparkd.sim.robot import world_to_robot
-from sparkd.sim.world import World, WorldSettings
+from sparkd.sim.world import WorldSettings
 from sparkd.train.data import RECORD_EVERY, candidate_values
-from sparkd.train.evaluate import PLAN_EVERY, STOP_RADIUS
+from sparkd.train.evaluate import run_pointnav
 
 torch.set_num_threads(1)
 n, off, out = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
 share = float(sys.argv[4]) if len(sys.argv) > 4 else 0.5
 planner = FlowPlanner.load()
 ws = WorldSettings(sim=SimSettings(ped_distracted_share=share))
-specs = make_episodes("pointnav", "train", n, seed_offset=off)
 keys = ("rgb", "depth", "pose", "cand", "value", "t", "episode", "near")
 rec: dict[str, list] = {k: [] for k in keys}
+episode = 0
+
+
+def record(world: Any, obs: Any, res: PlanResult, tick: int) -> None:
+    if tick % RECORD_EVERY:
+        return
+    cand = res.candidates.astype(np.float32)
+    peds = world.pedestrian_states()
+    dist = world.crowd.distracted
+    near = np.inf
+    if len(peds) and dist.any():
+        near = float(np.min(np.linalg.norm(peds[dist, :2] - world.pose[:2], axis=1)))
+    rec["rgb"].append(obs.rgb)
+    rec["depth"].append(obs.depth.astype(np.float16))
+    rec["pose"].append(world.pose.astype(np.float32))
+    rec["cand"].append(cand.astype(np.float16))
+    rec["value"].append(candidate_values(world, cand).astype(np.float32))
+    rec["t"].append(tick)
+    rec["episode"].append(episode)
+    rec["near"].append(near)
+
+
 t0 = time.monotonic()
 outcomes = []
-for i, spec in enumerate(specs):
-    world = World(spec, ws)
-    history = MotionHistory()
-    egomap = EgoMap(EgoMapConfig())
-    egomap.reset(world.pose[:2], world.goal)
-    tick, traj = 0, None
-    while not world.done:
-        if tick % PLAN_EVERY == 0:
-            g = world_to_robot(world.pose, world.goal)
-            if float(np.linalg.norm(g)) < STOP_RADIUS:
-                world.stop()
-                break
-            obs = world.observe()
-            egomap.update(obs.depth, world.pose, world.time)
-            g = world_to_robot(world.pose, egomap.waypoint(world.pose))
-            prev_depth, ego = history.previous(world.time, world.pose)
-            history.push(world.time, obs.depth, world.pose)
-            res = planner.plan(obs.rgb, obs.depth, PointGoal(g), seed=tick, select="critic",
-                               prev_depth=prev_depth, ego=ego)  # fmt: skip
-            traj = res.traj
-            if tick % RECORD_EVERY == 0:
-                cand = res.candidates.astype(np.float32)
-                peds = world.pedestrian_states()
-                dist = world.crowd.distracted
-                near = np.inf
-                if len(peds) and dist.any():
-                    near = float(np.min(np.linalg.norm(peds[dist, :2] - world.pose[:2], axis=1)))
-                rec["rgb"].append(obs.rgb)
-                rec["depth"].append(obs.depth.astype(np.float16))
-                rec["pose"].append(world.pose.astype(np.float32))
-                rec["cand"].append(cand.astype(np.float16))
-                rec["value"].append(candidate_values(world, cand).astype(np.float32))
-                rec["t"].append(tick)
-                rec["episode"].append(i)
-                rec["near"].append(near)
-        world.step(traj)
-        tick += 1
-    tr = world.trace()
-    outcomes.append([int(tr.success), int(tr.end_reason == "collision")])
-    print(off + i, outcomes[-1], len(rec["t"]), round(time.monotonic() - t0, 1), flush=True)
+for episode, spec in enumerate(make_episodes("pointnav", "train", n, seed_offset=off)):
+    r = run_pointnav(spec, planner, route=EgoMapConfig(), on_plan=record, world_settings=ws)
+    outcomes.append([int(r.success), int(r.end_reason == "collision")])
+    print(off + episode, outcomes[-1], len(rec["t"]), round(time.monotonic() - t0, 1), flush=True)
 data = {k: np.asarray(v) for k, v in rec.items()}
 data["t"] = data["t"].astype(np.int32)
 data["episode"] = data["episode"].astype(np.int32)
