@@ -1,10 +1,11 @@
 """python docs/recipes/2026-12-14b/pn_eval.py N OFFSET OUT [SPLIT] [critic=PATH] [fallback=M]
-    [select=random] [nc=K] [gain=G]
+    [select=random] [nc=K] [gain=G] [budget=F]
 
 `docs/recipes/2026-12-14/pointnav_route.py route` (shipped s1: own-map route, critic veto +
 planner medoid, in-process `run_pointnav`, idealized) with a candidate critic checkpoint, the
 EgoMap's fallback inflation, K flow candidates per plan instead of 16 and/or τ* executed G
-times as fast (its robot-frame waypoints scaled by G; the robot still clamps to v_max). SPLIT defaults to
+times as fast (its robot-frame waypoints scaled by G; the robot still clamps to v_max); budget=F
+gives every episode F times its time budget (a diagnostic only: the protocol's budget is fixed). SPLIT defaults to
 val; test only for one-shot measurements.
 """
 
@@ -44,6 +45,11 @@ if "gain" in opt:
 
     planner.plan = scaled  # type: ignore[method-assign]
 specs = make_episodes("pointnav", split, n, seed_offset=off)
+if "budget" in opt:
+    import dataclasses
+
+    f = float(opt["budget"])
+    specs = [dataclasses.replace(sp, max_steps=round(f * sp.max_steps)) for sp in specs]
 rows = []
 t0 = time.monotonic()
 for i, spec in enumerate(specs):
