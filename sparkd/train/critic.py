@@ -57,15 +57,22 @@ def critic_batch(
     return rgbd, cand, value, mot
 
 
+def batch_scores(
+    net: SafetyCriticNet, rgbd: torch.Tensor, cand: torch.Tensor, motion: Motion | None
+) -> torch.Tensor:
+    """(B, M) critic scores of each sample's M candidates (B, M, H, 3), its frame encoded once."""
+    b, m = cand.shape[:2]
+    z = net.encode(rgbd, motion)  # (B, T, d)
+    z = z[:, None].expand(-1, m, -1, -1).reshape(b * m, *z.shape[1:])
+    return net.score(z, cand.reshape(b * m, *cand.shape[2:])).view(b, m)
+
+
 def critic_loss(
     net: SafetyCriticNet, data: dict[str, np.ndarray], rng: np.random.Generator, batch: int
 ) -> torch.Tensor:
     idx = rng.integers(len(data["value"]), size=batch)
     rgbd, cand, value, motion = critic_batch(data, idx, rng.random(batch) < 0.5, net.cfg.motion)
-    b, m = value.shape
-    z = net.encode(rgbd, motion)  # (B, T, d)
-    z = z[:, None].expand(-1, m, -1, -1).reshape(b * m, *z.shape[1:])
-    pred = net.score(z, cand.reshape(b * m, *cand.shape[2:])).view(b, m)  # (B, M)
+    pred = batch_scores(net, rgbd, cand, motion)  # (B, M)
     mse = F.mse_loss(pred, value)
     diff_t = value[:, :, None] - value[:, None, :]  # (B, M, M)
     diff_p = pred[:, :, None] - pred[:, None, :]
@@ -80,11 +87,9 @@ def selection_quality(
     """On held-out samples: mean target value of the argmax pick vs a random pick vs the best."""
     idx = np.arange(min(n, len(data["value"])))
     rgbd, cand, value, motion = critic_batch(data, idx, np.zeros(len(idx), bool), net.cfg.motion)
-    b, m = value.shape
+    b = value.shape[0]
     with torch.inference_mode():
-        z = net.encode(rgbd, motion)
-        z = z[:, None].expand(-1, m, -1, -1).reshape(b * m, *z.shape[1:])
-        pred = net.score(z, cand.reshape(b * m, *cand.shape[2:])).view(b, m)
+        pred = batch_scores(net, rgbd, cand, motion)
     pick = value[torch.arange(b), pred.argmax(1)]
     return {
         "picked_value": float(pick.mean()),

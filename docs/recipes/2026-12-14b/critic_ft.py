@@ -49,7 +49,7 @@ def check(critic: SafetyCritic, d: dict[str, np.ndarray]) -> dict[str, float]:
     """Argmax and shipped-rule ("filter": veto < -1, medoid vs all) picks: mean privileged value,
     unsafe share, share of waits; on all held-out samples and on those with a distracted walker
     within 2 m."""
-    from sparkd.train.critic import critic_batch
+    from sparkd.train.critic import batch_scores, critic_batch
 
     net = critic.net
     full = {**d, "prev": previous_index(d)}
@@ -57,9 +57,7 @@ def check(critic: SafetyCritic, d: dict[str, np.ndarray]) -> dict[str, float]:
     rgbd, cand, value, motion = critic_batch(full, idx, np.zeros(len(idx), bool), net.cfg.motion)
     b, m = value.shape
     with torch.inference_mode():
-        z = net.encode(rgbd, motion)
-        z = z[:, None].expand(-1, m, -1, -1).reshape(b * m, *z.shape[1:])
-        pred = net.score(z, cand.reshape(b * m, *cand.shape[2:])).view(b, m)
+        pred = batch_scores(net, rgbd, cand, motion)
     flat = cand[..., :2].reshape(b, m, -1)
     dist = torch.cdist(flat, flat).mean(-1)  # (B, M)
     keep = pred >= -1.0
