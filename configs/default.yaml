@@ -27,6 +27,7 @@ planner:
   traj_ttl_s: 0.5       # a trajectory older than this is not followed
   max_slot_age_s: 2.0   # older slots count as no guidance
   route: true           # PointNav: steer toward a waypoint on the robot's own-map route
+  recovery: true        # with route: follow that route for a while when the robot stalls
 reasoner:
   min_cycle_s: 0.5      # a cycle starts at most every 0.5 s (2 Hz under `zero`)
   max_tokens: 32

@@ -124,6 +124,7 @@ class PlannerSettings(Section):
     traj_ttl_s: float = Field(default=0.5, gt=0)
     max_slot_age_s: float = Field(default=2.0, gt=0)
     route: bool = True  # point goals: plan along a route on the robot's own map (EgoMap)
+    recovery: bool = True  # with route: follow the route for a while when the robot stalls
 
 
 class ReasonerSettings(Section):

@@ -50,6 +50,9 @@ class EgoMapConfig:
     # when no route exists at `inflate_m` (a narrow door closed by the inflation of a noisy map),
     # search again at this inflation before falling back to the goal point; None = no retry
     fallback_inflate_m: float | None = None
+    # when no route exists through both layers (a person standing in the only door), search again
+    # through the kept layer alone before the inflation fallback: people move, walls do not
+    people_fallback: bool = True
     lookahead_m: float = 2.5
     # the planner's goal: the waypoint's direction at the remaining route length (True), so the
     # goal-distance features it was trained on stay true, or the waypoint itself (False)
@@ -171,9 +174,8 @@ class EgoMap:
         v = grid.reshape(-1)
         v[flat] = np.clip(v[flat] + value, *self.cfg.clamp)
 
-    def _free(self, pose_xy: np.ndarray, inflate_m: float) -> np.ndarray:
+    def _free(self, pose_xy: np.ndarray, inflate_m: float, occ: np.ndarray) -> np.ndarray:
         c = self.cfg
-        occ = self.occupancy
         if not occ.any():
             return np.ones_like(occ)
         clear = ndimage.distance_transform_edt(~occ) * c.resolution > inflate_m
@@ -190,10 +192,13 @@ class EgoMap:
     def route(self, pose_xy: np.ndarray) -> np.ndarray | None:
         """(P, 2) shortest route from pose_xy to the goal through the map, or None."""
         c = self.cfg
-        for inflate in (c.inflate_m, c.fallback_inflate_m):
-            if inflate is None:
-                break
-            free = self._free(pose_xy, inflate)
+        tries = [(self.occupancy, c.inflate_m)]
+        if c.people_fallback:
+            tries.append((self.kept, c.inflate_m))
+        if c.fallback_inflate_m is not None:
+            tries.append((self.kept if c.people_fallback else self.occupancy, c.fallback_inflate_m))
+        for occ, inflate in tries:
+            free = self._free(pose_xy, inflate, occ)
             field = geodesic_field(free, self._origin, c.resolution, self._goal)
             try:
                 return descend_path(
@@ -233,6 +238,20 @@ class EgoMap:
             if n > 1e-6:
                 wp = xy + v / n * max(n, float(s[-1]) + float(np.hypot(*(route[i] - xy))))
         return wp
+
+    def route_ahead(self, pose: np.ndarray, spacing: float, n: int) -> np.ndarray | None:
+        """World (n, 2): points every `spacing` m along the last searched route from the point
+        nearest the robot (the last repeated past the goal); None when there is no route."""
+        if self._route is None:
+            return None
+        route = self._route
+        xy = np.asarray(pose[:2], np.float64)
+        i = int(np.argmin(np.hypot(*(route - xy).T)))
+        ahead = resample(np.vstack([xy[None], route[i:]]), spacing)[1:]
+        if not len(ahead):
+            ahead = route[-1:]
+        idx = np.minimum(np.arange(n), len(ahead) - 1)
+        return ahead[idx]
 
     def _route_blocked(self) -> bool:
         """True when a cell the cached route passes over has since been seen occupied."""

@@ -155,6 +155,7 @@ def main(comp: Component) -> None:
     from sparkd.models.egomap import EgoMap, EgoMapConfig
     from sparkd.models.obs import MotionHistory
     from sparkd.models.planner import FlowPlanner, PointGoal, SlotGoal
+    from sparkd.models.recovery import StallRecovery
 
     torch.manual_seed(0)  # a model without a shipped checkpoint is the same random one everywhere
 
@@ -164,12 +165,14 @@ def main(comp: Component) -> None:
     n_cand = int(pcfg.get("n_candidates", 16))
     steps = int(pcfg.get("steps", 5))
     use_route = bool(pcfg.get("route", True))
+    use_recovery = use_route and bool(pcfg.get("recovery", True))
     planner = FlowPlanner.load(pcfg.get("checkpoint"))
     slots = comp.closing(SlotSource(comp))
     obs_feed = ObsFeed(comp)
     # the robot's own map for the point-goal route (per episode), with the camera's field of view
     fov = float(dict(comp.cfg.get("sim", {})).get("fov_deg", 90.0))
     egomap = EgoMap(EgoMapConfig(fov_deg=fov))
+    stall = StallRecovery()  # per episode with the map
     map_episode: str | None = None
     comp.extra_values = lambda: {
         "models_loaded": 1.0,
@@ -177,6 +180,8 @@ def main(comp: Component) -> None:
         "obs_barrier_timeouts": float(obs_feed.timeouts),
         "route_searches": float(egomap.replans),
         "route_unreachable": float(egomap.unreachable),
+        "stall_recoveries": float(stall.triggered),
+        "stall_recoveries_refused": float(stall.refused),
     }
     assert comp.control is not None
     control = comp.control
@@ -223,6 +228,7 @@ def main(comp: Component) -> None:
                 log.error("bad latency spec %r; using zero", ctl.latency)
                 latency, latency_spec = LatencyModel.from_spec("zero"), ctl.latency
         goal: Any = None
+        rescue: np.ndarray | None = None
         fallback = False
         slot_cycle, slot_k, slot_age = -1, -1, 0.0
         if ctl.method in POINT_METHODS and ctl.goal is not None:
@@ -232,8 +238,11 @@ def main(comp: Component) -> None:
                 if map_episode != ctl.episode_id:
                     map_episode = ctl.episode_id
                     egomap.reset(pose[:2], target)
+                    stall.reset()
                 egomap.update(np.asarray(obs.depth, np.float32), pose, float(obs.stamp))
                 target = egomap.waypoint(pose)
+                if use_recovery:
+                    rescue = stall.step(float(obs.stamp), pose, egomap)
             goal = PointGoal(_robot_frame(obs.pose, (float(target[0]), float(target[1]))))
         else:
             got = slots.read(now, since=episode_start)
@@ -280,7 +289,7 @@ def main(comp: Component) -> None:
         msg = PlanTraj(
             stamp=now,
             available=available,
-            traj=np.asarray(res.traj, np.float32),
+            traj=np.asarray(res.traj if rescue is None else rescue, np.float32),
             candidates=np.asarray(res.candidates, np.float32),
             scores=np.asarray(res.scores, np.float32),
             slot_cycle=slot_cycle,

@@ -18,6 +18,7 @@ import numpy as np
 from sparkd.models.bridge import LatentBridge
 from sparkd.models.egomap import EgoMap, EgoMapConfig
 from sparkd.models.planner import FlowPlanner, PlanResult, PointGoal, SlotGoal
+from sparkd.models.recovery import RecoveryConfig, StallRecovery
 from sparkd.models.vlm import VlmReasoner
 
 PLAN_EVERY = 2  # ticks (0.1 s)
@@ -67,8 +68,10 @@ def run_pointnav(
     route: EgoMapConfig | None = None,
     on_plan: Callable[[Any, Any, PlanResult, int], np.ndarray | None] | None = None,
     world_settings: Any = None,
+    recovery: RecoveryConfig | None = None,
 ) -> EpisodeResult:
-    """`route`: steer the planner through waypoints on the robot's own map (`EgoMap`).
+    """`route`: steer the planner through waypoints on the robot's own map (`EgoMap`);
+    `recovery` (with `route`): follow that route for a while when the robot stalls.
 
     `on_plan(world, obs, result, tick)`, called after every plan (diagnostics and data
     collection): may record what it likes, return the (H, 3) trajectory to execute instead of τ*,
@@ -84,6 +87,7 @@ def run_pointnav(
     egomap = EgoMap(route) if route is not None else None
     if egomap is not None:
         egomap.reset(world.pose[:2], world.goal)
+    stall = StallRecovery(recovery) if recovery is not None and egomap is not None else None
     tick = 0
     traj = None
     while not world.done:
@@ -112,6 +116,10 @@ def run_pointnav(
                     ego=ego,
                 )
                 traj = res.traj
+                if stall is not None and egomap is not None:
+                    rescue = stall.step(world.time, world.pose, egomap)
+                    if rescue is not None:
+                        traj = rescue
                 if on_plan is not None:
                     override = on_plan(world, obs, res, tick)
                     if world.done:  # the hook ended the episode

@@ -129,3 +129,23 @@ def test_a_narrow_gap_is_searched_again_at_the_fallback_inflation() -> None:
     assert path is not None
     crossing = path[np.argmin(np.abs(path[:, 0]))]
     assert abs(crossing[0]) < 0.15 and abs(crossing[1]) < 0.3
+
+
+def test_a_person_in_the_only_door_is_routed_through_with_the_people_fallback() -> None:
+    # a wall across the map at x = 0 with a 1.2 m door, and a person-high obstacle (fading layer)
+    # standing in the door: both layers together leave no way; the kept layer alone does
+    def mapped(cfg: EgoMapConfig) -> EgoMap:
+        egomap = EgoMap(cfg)
+        egomap.reset(np.array([-2.0, 0.0]), np.array([2.0, 0.0]))
+        cells = egomap.cell_centres(np.ones_like(egomap.occupancy))
+        on_wall = np.abs(cells[:, 0]) < 0.1
+        egomap._add(cells[on_wall & (np.abs(cells[:, 1]) > 0.6)], 3.0, egomap._kept)
+        egomap._add(cells[on_wall & (np.abs(cells[:, 1]) <= 0.6)], 3.0, egomap._fading)
+        return egomap
+
+    start = np.array([-2.0, 0.0])
+    assert mapped(EgoMapConfig(people_fallback=False)).route(start) is None
+    path = mapped(EgoMapConfig(people_fallback=True)).route(start)
+    assert path is not None
+    crossing = path[np.argmin(np.abs(path[:, 0]))]
+    assert abs(crossing[0]) < 0.15 and abs(crossing[1]) < 0.6  # through the door, past the person

@@ -1,11 +1,15 @@
 """python docs/recipes/2026-12-14b/pn_eval.py N OFFSET OUT [SPLIT] [critic=PATH] [fallback=M]
-    [select=random] [nc=K] [gain=G] [budget=F]
+    [select=random] [nc=K] [gain=G] [budget=F] [people=1] [margin=M] [recover=1|W,P,H,V,C]
 
 `docs/recipes/2026-12-14/pointnav_route.py route` (shipped s1: own-map route, critic veto +
 planner medoid, in-process `run_pointnav`, idealized) with a candidate critic checkpoint, the
 EgoMap's fallback inflation, K flow candidates per plan instead of 16 and/or τ* executed G
 times as fast (its robot-frame waypoints scaled by G; the robot still clamps to v_max); budget=F
-gives every episode F times its time budget (a diagnostic only: the protocol's budget is fixed). SPLIT defaults to
+gives every episode F times its time budget (a diagnostic only: the protocol's budget is fixed);
+people=1 sets `EgoMapConfig.people_fallback` (default here 0: the map as it was before the
+2026-12-15 session), margin=M its `margin_m`, recover= the stall recovery (none by default;
+`sparkd.models.recovery.RecoveryConfig` fields in order). The s1 shipped since 2026-12-15 is
+`people=1 recover=1`. SPLIT defaults to
 val; test only for one-shot measurements.
 """
 
@@ -27,8 +31,18 @@ split = rest.pop(0) if rest and "=" not in rest[0] else "val"
 opt = dict(a.split("=", 1) for a in rest)
 planner = FlowPlanner.load(None, opt.get("critic") or None)
 fb = float(opt["fallback"]) if "fallback" in opt else None
-route = EgoMapConfig(fallback_inflate_m=fb)
+route = EgoMapConfig(
+    fallback_inflate_m=fb,
+    people_fallback=opt.get("people") == "1",
+    margin_m=float(opt.get("margin", EgoMapConfig.margin_m)),
+)
 select = opt.get("select", "critic")
+recovery = None
+if "recover" in opt:  # recover=1 (defaults) or recover=window,progress,hold,speed,clear
+    from sparkd.models.recovery import RecoveryConfig
+
+    vals = [float(v) for v in opt["recover"].split(",")] if opt["recover"] != "1" else []
+    recovery = RecoveryConfig(*vals)
 if "nc" in opt:
     plan, nc = planner.plan, int(opt["nc"])
     planner.plan = lambda *a, **k: plan(*a, **{**k, "n_candidates": nc})  # type: ignore[method-assign]
@@ -53,7 +67,7 @@ if "budget" in opt:
 rows = []
 t0 = time.monotonic()
 for i, spec in enumerate(specs):
-    r = run_pointnav(spec, planner, select=select, route=route)
+    r = run_pointnav(spec, planner, select=select, route=route, recovery=recovery)
     rows.append(r)
     print(off + i, int(r.success), int(r.collision), round(r.geodesic_end, 2), r.end_reason,
           round(r.stuck_s, 1), flush=True)  # fmt: skip

@@ -1,0 +1,124 @@
+"""Stall recovery for the point-goal planner: follow the own-map route when the robot stops.
+
+The learned planner keeps its distance from obstacles, so in front of a passage narrower than it
+likes (a gap between a table and a wall, a door beside a cabinet) or with the route behind it
+and furniture in front, it stalls: every candidate is a short hesitant arc, and the episode times
+out with the robot standing still. The classic navigation stack's answer is a recovery
+behaviour; here it is the route the robot's own map (`EgoMap`) already has: when the robot has
+moved less than `min_progress_m` in the last `window_s`, τ* is replaced for `hold_s` by a
+trajectory along that route at `speed` (the robot's tracker turns in place first when the route
+lies behind); a robot pressed against a seen obstacle (a body in contact cannot slide along
+it) first steps off it. It is not used without a route, nor while a person-high obstacle of the
+map lies within `person_clear_m` of a robot that is not pressed against anything (it may be
+waiting for someone to pass). No privileged input: the poses and the map are the robot's own.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+
+from sparkd.models.egomap import EgoMap
+
+
+@dataclass(frozen=True)
+class RecoveryConfig:
+    window_s: float = 3.0  # stall: moved less than min_progress_m over this long
+    min_progress_m: float = 0.3
+    hold_s: float = 2.0  # once triggered, the route is followed this long
+    speed: float = 0.5  # m/s along the route
+    # no recovery with a person-high map cell this near the robot (it may be waiting for someone
+    # to pass) unless the robot is pressed against an obstacle (then it is stuck, not waiting)
+    person_clear_m: float = 2.0
+    escape_m: float = 0.45  # a seen obstacle this near: first step away from it…
+    escape_len_m: float = 0.375  # …this far, then along the route
+    waypoint_dt: float = 0.25  # s between trajectory points (the planner's)
+    horizon: int = 12  # points per trajectory (the planner's)
+
+
+class StallRecovery:
+    """Per episode: `reset`, then `step(time, pose, egomap)` each plan → (H, 3) override or None."""
+
+    def __init__(self, cfg: RecoveryConfig | None = None) -> None:
+        self.cfg = cfg or RecoveryConfig()
+        self._poses: deque[tuple[float, float, float]] = deque()
+        self._until = -np.inf
+        self.triggered = 0  # recoveries started (all episodes)
+        self.refused = 0  # stalls seen with no route or a person near it
+
+    def reset(self) -> None:
+        self._poses.clear()
+        self._until = -np.inf
+
+    def _stalled(self, t: float) -> bool:
+        c = self.cfg
+        while len(self._poses) > 1 and self._poses[1][0] <= t - c.window_s + 1e-9:
+            self._poses.popleft()
+        t0, x0, y0 = self._poses[0]
+        if t - t0 < c.window_s - 1e-9:
+            return False  # not watched long enough
+        _, x1, y1 = self._poses[-1]
+        return bool(np.hypot(x1 - x0, y1 - y0) < c.min_progress_m)
+
+    def step(self, t: float, pose: np.ndarray, egomap: EgoMap) -> np.ndarray | None:
+        """The trajectory to execute instead of τ* (robot frame, (H, 3)), or None."""
+        c = self.cfg
+        self._poses.append((float(t), float(pose[0]), float(pose[1])))
+        if t >= self._until - 1e-9:
+            if not self._stalled(t):
+                return None
+            self._until = t + c.hold_s
+            self._poses.clear()  # watch afresh once the recovery ends
+            self._poses.append((float(t), float(pose[0]), float(pose[1])))
+            self.triggered += 1
+        step = c.speed * c.waypoint_dt
+        path = egomap.route_ahead(pose, step, c.horizon)
+        away = self._away(pose, egomap)
+        if path is None or (away is None and self._person_near(pose, egomap)):
+            self._until = -np.inf
+            self.refused += 1
+            return None
+        if away is not None:
+            # pressed against something (a body in contact cannot slide along it): step off
+            # it first, turned towards the route but never into the obstacle, then the route
+            xy = np.asarray(pose[:2], np.float64)
+            want = path[min(2, len(path) - 1)] - xy
+            want = want / max(float(np.hypot(*want)), 1e-9)
+            d = want - min(0.0, float(want @ away)) * away + 0.5 * away
+            d = d / max(float(np.hypot(*d)), 1e-9)
+            k = max(1, round(c.escape_len_m / step))
+            esc = xy[None] + d[None] * step * np.arange(1, k + 1)[:, None]
+            rest = egomap.route_ahead(np.append(esc[-1], 0.0), step, c.horizon - k)
+            path = np.vstack([esc, rest if rest is not None else esc[-1:]])[: c.horizon]
+        return _to_robot_frame(pose, path)
+
+    def _away(self, pose: np.ndarray, egomap: EgoMap) -> np.ndarray | None:
+        """Unit vector from the nearest seen obstacle within `escape_m` to the robot, or None."""
+        occ = egomap.cell_centres(egomap.occupancy)
+        if not len(occ):
+            return None
+        v = np.asarray(pose[:2], np.float64)[None] - occ
+        d = np.hypot(*v.T)
+        i = int(np.argmin(d))
+        if d[i] > self.cfg.escape_m or d[i] < 1e-6:
+            return None
+        return np.asarray(v[i] / d[i])
+
+    def _person_near(self, pose: np.ndarray, egomap: EgoMap) -> bool:
+        people = egomap.cell_centres(egomap.fading)
+        if not len(people):
+            return False
+        d = np.hypot(*(people - np.asarray(pose[:2], np.float64)[None]).T)
+        return bool(d.min() < self.cfg.person_clear_m)
+
+
+def _to_robot_frame(pose: np.ndarray, path: np.ndarray) -> np.ndarray:
+    """World (H, 2) points → robot-frame (H, 3) x, y, yaw (yaw along the path)."""
+    c, s = np.cos(pose[2]), np.sin(pose[2])
+    d = path - pose[None, :2]
+    xy = np.stack([c * d[:, 0] + s * d[:, 1], -s * d[:, 0] + c * d[:, 1]], 1)
+    step = np.diff(np.vstack([np.zeros((1, 2)), xy]), axis=0)
+    yaw = np.arctan2(step[:, 1], step[:, 0])
+    return np.concatenate([xy, yaw[:, None]], 1).astype(np.float32)
