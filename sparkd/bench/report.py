@@ -46,7 +46,7 @@ METHOD_LABEL = {
     "wta": "wta (Wait-then-Act)",
     "meanpool": "meanpool (Mean-Pool bridge)",
     "single": "single (reason-then-act)",
-    "s1": "s1 (flow planner, point goal along its own-map route)",
+    "s1": "s1 (flow planner, point goal along its own-map route, stall recovery)",
     "s1_random": "s1_random (s1 ablation: random candidate, no critic)",
     "s1_direct": "s1_direct (s1 ablation: goal point straight, no map)",
     "pathfollower": "pathfollower † (oracle)",

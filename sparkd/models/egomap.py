@@ -13,7 +13,9 @@ floor or ceiling plane its row would show. Each image column is one ray: cells i
 free, its nearest obstacle and `shadow_m` behind it (its body) are seen occupied. Two layers: what
 reaches the ceiling or stays below a person's height (walls, furniture) is kept — a ray grazing a
 wall barely lowers it; what is person-high fades within seconds unless seen again and is cleared
-by any ray through it, so a crowd at a door reroutes the robot only while it is there. With
+by any ray through it, so a crowd at a door reroutes the robot only while it is there; when the
+people close every way (someone standing in the only door), the route is searched through the
+kept layer alone (`people_fallback`) rather than given up for the straight goal. With
 `stretch` the planner gets the waypoint's direction at the remaining route length, so the goal
 distance it was trained with stays true. The route is searched again every `replan_every`
 updates, when the robot leaves it or when a newly seen obstacle blocks it.
