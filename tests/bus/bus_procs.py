@@ -58,7 +58,8 @@ def slot_reader(name: str, n_reads: int, result: Any) -> None:
     buf = SlotBuffer.attach(name, max_retries=10_000)
     base = slot_value(0)
     bad = 0
-    none = 0
+    none = 0  # reads that returned None…
+    none_after = 0  # …of them after this reader had got a value once
     distinct = 0
     last_cycle = -1
     backwards = 0
@@ -66,6 +67,7 @@ def slot_reader(name: str, n_reads: int, result: Any) -> None:
         r = buf.read(0.0)
         if r is None:
             none += 1
+            none_after += last_cycle >= 0
             continue
         c = r.cycle
         if not (np.array_equal(r.value, base + float(c) * 1e6) and r.k == c % 32 and r.stamp == c):
@@ -87,6 +89,7 @@ def slot_reader(name: str, n_reads: int, result: Any) -> None:
             s.retries,
             s.checksum_failures,
             s.exhausted,
+            none_after,
         )
     )
     buf.close()

@@ -132,10 +132,13 @@ def test_stress_one_writer_two_reader_processes_no_torn_values() -> None:
             assert p.exitcode == 0
     writer_res = next(g for g in got if g[0] == "writer")
     for res in (g for g in got if g[0] == "reader"):
-        _, bad, none, distinct, backwards, reads, retries, crc_fail, exhausted = res
+        _, bad, none, distinct, backwards, reads, retries, crc_fail, exhausted, none_after = res
         assert bad == 0, res  # zero torn values returned
-        # every read returned a value: fresh, or (writer preempted mid-write) the previous one
-        assert none == 0 and reads + exhausted == n_reads, res
+        # every read returned a value: fresh, or (writer preempted mid-write, retries exhausted)
+        # the previous one; only a reader that has no previous one yet (its very first reads,
+        # exhausted while the writer was descheduled mid-write on a loaded machine) gets None
+        assert reads + exhausted == n_reads, res
+        assert none_after == 0 and none <= exhausted, res
         assert backwards == 0, res  # versions never go back
         assert distinct > 100, res  # the writer really ran concurrently
         assert retries >= crc_fail, res
