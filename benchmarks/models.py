@@ -1,5 +1,6 @@
 """Model performance: planner cycle, VLM prefill/decode, streaming overhead, bridge vs prefix, the
-s1 own-map route (EgoMap update + waypoint per plan, replayed over a real val episode).
+s1 own-map route (EgoMap update + waypoint per plan, replayed over a real val episode) and the
+stall recovery's rescue trajectory.
 
     python benchmarks/models.py [--json PATH] [--repeats N]
 
@@ -38,18 +39,20 @@ def route_benchmark(min_plans: int = 300) -> dict[str, dict[str, float]]:
     every 0.1 s, until `min_plans` plans): the mean includes the route searches (every 5th plan,
     when off the route or when blocked)."""
     from sparkd.models.egomap import EgoMap
+    from sparkd.models.recovery import StallRecovery
     from sparkd.sim.controllers import make_controller
     from sparkd.sim.episodes import make_episodes
     from sparkd.sim.world import World
 
     ts: list[float] = []
     searches, episodes = 0, 0
-    search_pose, egomap = np.zeros(3), EgoMap()
+    search_pose, start_pose, egomap = np.zeros(3), np.zeros(3), EgoMap()
     for spec in make_episodes("pointnav", "val", 20):
         world = World(spec)
         ctrl = make_controller("pathfollower", world)
         egomap = EgoMap()
         egomap.reset(world.pose[:2], world.goal)
+        start_pose = world.pose.copy()
         traj = None
         for tick in range(600):
             if world.done:
@@ -76,9 +79,17 @@ def route_benchmark(min_plans: int = 300) -> dict[str, dict[str, float]]:
         "route_searches": float(searches),
         "episodes": float(episodes),
     }
+    egomap.waypoint(start_pose)  # the whole route of the last episode, on its finished map
+    rec = StallRecovery()
+
+    def rescue() -> None:
+        rec._until = np.inf  # inside a recovery: every call builds the rescue trajectory
+        assert rec.step(0.0, start_pose, egomap) is not None
+
     return {
         "s1 route: map update + waypoint per plan": per_plan,
         "s1 route: one route search": timeit(lambda: egomap.route(search_pose[:2]), 20),
+        "s1 stall recovery: one rescue trajectory": timeit(rescue, 50),
     }
 
 
