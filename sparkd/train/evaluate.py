@@ -263,6 +263,29 @@ def summarize(rows: list[EpisodeResult]) -> dict[str, float]:
     }
 
 
+def episode_line(index: int, r: EpisodeResult) -> str:
+    """One episode as the recipes print it: index, success, collision, NE, end reason, stuck s."""
+    return (
+        f"{index} {int(r.success)} {int(r.collision)} {round(r.geodesic_end, 2)} "
+        f"{r.end_reason} {round(r.stuck_s, 1)}"
+    )
+
+
+def save_rows(path: str, rows: list[EpisodeResult], **meta: Any) -> dict[str, Any]:
+    """Write `summarize(rows)` + `meta` + per-episode [success, collision, NE, end_reason,
+    stuck_s] as JSON (the recipes' per-episode files); returns it without the per-episode rows."""
+    import json
+
+    res: dict[str, Any] = {**summarize(rows), **meta}
+    res["per_ep"] = [
+        [int(r.success), int(r.collision), round(r.geodesic_end, 3), r.end_reason, r.stuck_s]
+        for r in rows
+    ]
+    with open(path, "w") as f:
+        json.dump(res, f, indent=1)
+    return {k: v for k, v in res.items() if k != "per_ep"}
+
+
 def main(argv: list[str] | None = None) -> int:
     """python -m sparkd.train.evaluate {pointnav,vln} [--episodes N] [--json PATH] (VAL split)."""
     import argparse

@@ -1,7 +1,10 @@
-"""The in-process closed loop `run_pointnav`: its per-plan hook sees every plan and can steer."""
+"""The in-process closed loop `run_pointnav`: its per-plan hook sees every plan and can steer;
+the recipes' per-episode files."""
 
 from __future__ import annotations
 
+import json
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -9,7 +12,7 @@ import numpy as np
 from sparkd.models.egomap import EgoMapConfig
 from sparkd.models.planner import FlowPlanner, PlanResult
 from sparkd.sim.episodes import make_episodes
-from sparkd.train.evaluate import PLAN_EVERY, run_pointnav
+from sparkd.train.evaluate import PLAN_EVERY, EpisodeResult, episode_line, run_pointnav, save_rows
 
 
 def test_on_plan_sees_every_plan_and_its_trajectory_is_executed() -> None:
@@ -30,3 +33,17 @@ def test_on_plan_sees_every_plan_and_its_trajectory_is_executed() -> None:
     # the robot executed the override: it never left its start
     assert r.end_reason == "stop" and not r.success
     assert abs(r.geodesic_end - spec.geodesic_m) < 0.05
+
+
+def test_save_rows_writes_the_summary_and_one_row_per_episode(tmp_path: Path) -> None:
+    rows = [
+        EpisodeResult(True, False, 0.61, 0, "stop", 0.0),
+        EpisodeResult(False, True, 3.3249, 1, "collision", 0.25),
+    ]
+    out = tmp_path / "ep.json"
+    head = save_rows(str(out), rows, split="val", offset=7)
+    saved = json.loads(out.read_text())
+    assert head == {k: v for k, v in saved.items() if k != "per_ep"}
+    assert saved["SR"] == 50.0 and saved["Col"] == 50.0 and saved["offset"] == 7
+    assert saved["per_ep"] == [[1, 0, 0.61, "stop", 0.0], [0, 1, 3.325, "collision", 0.25]]
+    assert episode_line(7, rows[1]) == "7 0 1 3.32 collision 0.2"

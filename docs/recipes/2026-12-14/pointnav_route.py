@@ -16,7 +16,7 @@ import torch
 from sparkd.models.egomap import EgoMapConfig
 from sparkd.models.planner import FlowPlanner
 from sparkd.sim.episodes import make_episodes
-from sparkd.train.evaluate import run_pointnav, summarize
+from sparkd.train.evaluate import episode_line, run_pointnav, save_rows
 
 torch.set_num_threads(1)
 mode, n, off, out = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
@@ -29,18 +29,11 @@ for i, spec in enumerate(specs):
     if mode == "pathfollower":
         r = run_pointnav(spec, None, controller="pathfollower")
     else:
-        route = EgoMapConfig() if mode.startswith("route") else None
+        # the map of 2026-12-14 (before the people fallback), as the committed test files
+        route = EgoMapConfig(people_fallback=False) if mode.startswith("route") else None
         select = "random" if mode.endswith("random") else "critic"
         r = run_pointnav(spec, planner, select=select, route=route)
     rows.append(r)
-    print(off + i, int(r.success), int(r.collision), round(r.geodesic_end, 2), r.end_reason,
-          round(r.stuck_s, 1), flush=True)  # fmt: skip
-res = summarize(rows)
-res.update(mode=mode, split=split, offset=off, eval_s=round(time.monotonic() - t0, 1))
-res["per_ep"] = [
-    [int(r.success), int(r.collision), round(r.geodesic_end, 3), r.end_reason, r.stuck_s]
-    for r in rows
-]
-with open(out, "w") as f:
-    json.dump(res, f, indent=1)
-print(json.dumps({k: v for k, v in res.items() if k != "per_ep"}), flush=True)
+    print(episode_line(off + i, r), flush=True)
+meta = dict(mode=mode, split=split, offset=off, eval_s=round(time.monotonic() - t0, 1))
+print(json.dumps(save_rows(out, rows, **meta)), flush=True)

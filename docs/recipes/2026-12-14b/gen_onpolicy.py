@@ -57,7 +57,8 @@ def record(world: Any, obs: Any, res: PlanResult, tick: int) -> None:
 t0 = time.monotonic()
 outcomes = []
 for episode, spec in enumerate(make_episodes("pointnav", "train", n, seed_offset=off)):
-    r = run_pointnav(spec, planner, route=EgoMapConfig(), on_plan=record, world_settings=ws)
+    route = EgoMapConfig(people_fallback=False)  # the map of 2026-12-14, as the logged data
+    r = run_pointnav(spec, planner, route=route, on_plan=record, world_settings=ws)
     outcomes.append([int(r.success), int(r.end_reason == "collision")])
     print(off + episode, outcomes[-1], len(rec["t"]), round(time.monotonic() - t0, 1), flush=True)
 data = {k: np.asarray(v) for k, v in rec.items()}

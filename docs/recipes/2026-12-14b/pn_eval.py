@@ -22,7 +22,7 @@ import torch
 from sparkd.models.egomap import EgoMapConfig
 from sparkd.models.planner import FlowPlanner
 from sparkd.sim.episodes import make_episodes
-from sparkd.train.evaluate import run_pointnav, summarize
+from sparkd.train.evaluate import episode_line, run_pointnav, save_rows
 
 torch.set_num_threads(1)
 n, off, out = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
@@ -69,14 +69,6 @@ t0 = time.monotonic()
 for i, spec in enumerate(specs):
     r = run_pointnav(spec, planner, select=select, route=route, recovery=recovery)
     rows.append(r)
-    print(off + i, int(r.success), int(r.collision), round(r.geodesic_end, 2), r.end_reason,
-          round(r.stuck_s, 1), flush=True)  # fmt: skip
-res = summarize(rows)
-res.update(split=split, offset=off, options=opt, eval_s=round(time.monotonic() - t0, 1))
-res["per_ep"] = [
-    [int(r.success), int(r.collision), round(r.geodesic_end, 3), r.end_reason, r.stuck_s]
-    for r in rows
-]
-with open(out, "w") as f:
-    json.dump(res, f, indent=1)
-print(json.dumps({k: v for k, v in res.items() if k != "per_ep"}), flush=True)
+    print(episode_line(off + i, r), flush=True)
+meta = dict(split=split, offset=off, options=opt, eval_s=round(time.monotonic() - t0, 1))
+print(json.dumps(save_rows(out, rows, **meta)), flush=True)

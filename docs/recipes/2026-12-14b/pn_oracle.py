@@ -36,7 +36,10 @@ def choose(world: Any, obs: Any, res: PlanResult, tick: int) -> np.ndarray:
 rows = []
 t0 = time.monotonic()
 for i, spec in enumerate(make_episodes("pointnav", "val", n, seed_offset=off)):
-    r = run_pointnav(spec, planner, select="random", route=EgoMapConfig(), on_plan=choose)
+    # the map of the 2026-12-14 sessions (before the people fallback), as the logged figures
+    r = run_pointnav(
+        spec, planner, select="random", route=EgoMapConfig(people_fallback=False), on_plan=choose
+    )
     rows.append(r)
     print(
         off + i,

@@ -45,14 +45,6 @@ for i, spec in enumerate(specs):
     scene_now[:] = [World(spec).scene]
     r = ev.run_pointnav(spec, planner, route=EgoMapConfig(), recovery=RecoveryConfig())
     rows.append(r)
-    print(off + i, int(r.success), int(r.collision), round(r.geodesic_end, 2), r.end_reason,
-          round(r.stuck_s, 1), flush=True)  # fmt: skip
-res = ev.summarize(rows)
-res.update(split=split, offset=off, eval_s=round(time.monotonic() - t0, 1))
-res["per_ep"] = [
-    [int(r.success), int(r.collision), round(r.geodesic_end, 3), r.end_reason, r.stuck_s]
-    for r in rows
-]
-with open(out, "w") as f:
-    json.dump(res, f, indent=1)
-print(json.dumps({k: v for k, v in res.items() if k != "per_ep"}), flush=True)
+    print(ev.episode_line(off + i, r), flush=True)
+meta = dict(split=split, offset=off, eval_s=round(time.monotonic() - t0, 1))
+print(json.dumps(ev.save_rows(out, rows, **meta)), flush=True)
