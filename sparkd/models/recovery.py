@@ -45,8 +45,8 @@ class StallRecovery:
         self.cfg = cfg or RecoveryConfig()
         self._poses: deque[tuple[float, float, float]] = deque()
         self._until = -np.inf
-        self.triggered = 0  # recoveries started (all episodes)
-        self.refused = 0  # stalls seen with no route or a person near it
+        self.triggered = 0  # stalls detected (all episodes), rescued or not
+        self.refused = 0  # of them, not rescued or cut short: no route, or a person near
 
     def reset(self) -> None:
         self._poses.clear()
