@@ -15,34 +15,25 @@ import time
 import torch
 
 import sparkd.train.evaluate as ev
-from sparkd.models.egomap import EgoMap, EgoMapConfig
+from sparkd.models.egomap import EgoMapConfig
 from sparkd.models.planner import FlowPlanner
 from sparkd.models.recovery import RecoveryConfig
 from sparkd.sim.episodes import make_episodes
 from sparkd.sim.world import World
 
+sys.path.insert(0, "docs/recipes/2026-12-15")
+import pn_privmap_map as painted  # noqa: E402
+
 torch.set_num_threads(1)
 n, off, out = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
 split = sys.argv[4] if len(sys.argv) > 4 else "val"
-scene_now: list = []
-
-
-class PaintedMap(EgoMap):
-    def reset(self, start_xy, goal_xy):  # type: ignore[no-untyped-def]
-        super().reset(start_xy, goal_xy)
-        sc = scene_now[0]
-        ys, xs = (sc.occupancy).nonzero()
-        pts = sc.origin + (__import__("numpy").stack([xs, ys], 1) + 0.5) * sc.resolution
-        self._add(pts, 3.0, self._kept)
-
-
-ev.EgoMap = PaintedMap  # type: ignore[misc]
+ev.EgoMap = painted.PaintedMap  # type: ignore[misc]
 planner = FlowPlanner.load()
 specs = make_episodes("pointnav", split, n, seed_offset=off)
 rows = []
 t0 = time.monotonic()
 for i, spec in enumerate(specs):
-    scene_now[:] = [World(spec).scene]
+    painted.scene_now[:] = [World(spec).scene]
     r = ev.run_pointnav(spec, planner, route=EgoMapConfig(), recovery=RecoveryConfig())
     rows.append(r)
     print(ev.episode_line(off + i, r), flush=True)
