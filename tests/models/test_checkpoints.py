@@ -61,3 +61,25 @@ def test_shipped_vln_stack_runs() -> None:
     assert slots.shape == p.slot_shape
     res = p.plan(frames[-1], np.full((64, 64), 3.0, np.float32), SlotGoal(slots))
     assert np.isfinite(res.traj).all()
+
+
+@pytest.mark.skipif(
+    not all(shipped(n) for n in ("vlm", "bridge", "planner")), reason="no VLN stack"
+)
+def test_shipped_vln_stack_heads_toward_the_named_object_in_view() -> None:
+    """Instruction sensitivity of the shipped trio on 12 VAL (scene, pose) pairs with both
+    objects in view: τ* must head toward the object the instruction names, not the other one, in
+    ≥ 75 % of the 24 runs (chance: 50 %; the shipped set gets 22/24 here, 86.7 % on 150 val
+    pairs). A checkpoint that ignores the instruction fails this."""
+    from sparkd.models.bridge import LatentBridge
+    from sparkd.models.planner import FlowPlanner
+    from sparkd.models.vlm import VlmReasoner
+    from sparkd.train.contrast import generate_pairs
+    from sparkd.train.evaluate import visible_direction_check
+
+    pairs = generate_pairs(12, split="val", seed_offset=0, seed=5, for_eval=True)
+    res = visible_direction_check(
+        pairs, VlmReasoner.load(), LatentBridge.load(), FlowPlanner.load()
+    )
+    assert res["pairs"] == 12
+    assert res["toward_target_pct"] >= 75.0, res
