@@ -122,9 +122,11 @@ def weighted_answer_loss(
     answer: torch.Tensor,
     tok: WordTokenizer,
     head_w: float,
+    rest_w: torch.Tensor | None = None,
 ) -> torch.Tensor:
     """Teacher-forced CE (as `TinyVlm.answer_loss`) with the tokens up to the second '.' (the
-    `head` and `target` clauses: which way, toward which object) weighted by `head_w`."""
+    `head` and `target` clauses: which way, toward which object) weighted by `head_w`; `rest_w`
+    (one weight per row, default 1) weights the tokens after it."""
     logits, _ = model(frames, torch.cat([prompt, answer[:, :-1]], dim=1))
     pred = logits[:, -answer.shape[1] :]
     ce = torch.nn.functional.cross_entropy(
@@ -132,7 +134,8 @@ def weighted_answer_loss(
     ).view(answer.shape)
     dot = tok.index.get(".", -1)
     seen = torch.cumsum((answer == dot).int(), dim=1)  # dots up to and including each token
-    w = torch.where(seen - (answer == dot).int() < 2, head_w, 1.0)
+    rest = torch.ones(answer.shape[0]) if rest_w is None else rest_w
+    w = torch.where(seen - (answer == dot).int() < 2, head_w, rest[:, None])
     w = w * (answer != tok.pad_id).float()
     return (ce * w).sum() / w.sum().clamp(min=1.0)
 
@@ -170,12 +173,16 @@ def train_vlm(
     extra: dict[str, np.ndarray] | None = None,
     extra_frac: float = 0.0,
     head_w: float = 1.0,
+    extra_rest_w: float = 1.0,
 ) -> dict[str, Any]:
     """`init`: a VLM checkpoint folder ("" = shipped) to fine-tune (its config and vocabulary,
     extended by the unseen words of the data; new embedding rows start small-random);
     `extra` + `extra_frac`: a second sample set (e.g. `sparkd.train.contrast` pairs) drawn for
     that fraction of every batch; `head_w`: loss weight of the tokens of the first two clauses
-    (`head …` and `target …`, up to the second '.') relative to the rest (1 = plain CE)."""
+    (`head …` and `target …`, up to the second '.') relative to the rest (1 = plain CE);
+    `extra_rest_w`: weight of the rest of the `extra` samples' answers (0 = they teach only
+    which way and which object: contrast pairs have only nearby objects and would otherwise bias
+    the distance and `stop` clauses)."""
     rng = setup(seed)
     if extra is not None:
         data = concat_samples(data, extra)
@@ -200,9 +207,10 @@ def train_vlm(
         else:
             idx = rng.integers(b.n, size=batch)
         frames, prompt, answer = b.batch(idx, rng.random(batch) < 0.5)
-        if head_w == 1.0:
+        if head_w == 1.0 and extra_rest_w == 1.0:
             return model.answer_loss(frames, prompt, answer, tok.pad_id)
-        return weighted_answer_loss(model, frames, prompt, answer, tok, head_w)
+        rest_w = torch.where(torch.from_numpy(idx >= n_main), extra_rest_w, 1.0)
+        return weighted_answer_loss(model, frames, prompt, answer, tok, head_w, rest_w)
 
     stats = fit(
         {"vlm": model},
@@ -230,6 +238,7 @@ def train_vlm(
         extra_samples=n_extra,
         extra_frac=extra_frac,
         head_w=head_w,
+        extra_rest_w=extra_rest_w,
         **stats,
     )
     r.save(str(out), train_meta=meta)

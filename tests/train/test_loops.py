@@ -128,3 +128,32 @@ def test_fit_resume_restores_state(tmp_path: Path) -> None:
         resume=True,
     )
     assert stats["steps"] == 25
+
+
+def test_weighted_answer_loss_rest_weight_zero_ignores_the_later_clauses() -> None:
+    """`extra_rest_w=0` (the contrast pairs teach only `head` and `target`): with a zero rest
+    weight the loss does not see the answer after the second '.', with weight 1 it does."""
+    from sparkd.models.vlm import TinyVlm
+    from sparkd.train.vlm import VlmBatcher, build_tokenizer, weighted_answer_loss
+
+    d = synthetic(4)
+    d["answer"] = np.array(
+        ["head left . target desk . goal far", "head left . target desk . goal near"] * 2
+    )
+    tok = build_tokenizer(d["instruction"], d["answer"])
+    cfg = VlmConfig(**{**TINY_V.__dict__, "vocab_size": len(tok)})
+    torch.manual_seed(0)
+    model = TinyVlm(cfg)
+    frames, prompt, answer = VlmBatcher(d, tok, cfg).batch(np.arange(4), np.zeros(4, bool))
+    swapped = answer.clone()
+    swapped[0] = answer[1]  # row 0 now says "goal near": the same first two clauses
+
+    def loss(a: torch.Tensor, rest: float) -> float:
+        with torch.no_grad():
+            return weighted_answer_loss(
+                model, frames, prompt, a, tok, 5.0, torch.full((4,), rest)
+            ).item()
+
+    assert torch.equal(answer[:, :6], swapped[:, :6]) and not torch.equal(answer, swapped)
+    assert abs(loss(answer, 0.0) - loss(swapped, 0.0)) < 1e-6
+    assert abs(loss(answer, 1.0) - loss(swapped, 1.0)) > 1e-4

@@ -29,6 +29,7 @@ ap.add_argument("--vln", default="data/vln3/d/train_vln.npz")
 ap.add_argument("--out", default="data/vln3/vlm_a")
 ap.add_argument("--init", default="")
 ap.add_argument("--head-w", type=float, default=1.0)
+ap.add_argument("--rest-w", type=float, default=1.0, help="train_vlm(extra_rest_w=...)")
 args = ap.parse_args()
 logging.basicConfig(level=logging.INFO, format="%(asctime)s %(message)s")
 torch.set_num_threads(1)
@@ -105,6 +106,7 @@ if __name__ == "__main__":
             val=vva,
             init=args.init,
             head_w=args.head_w,
+            extra_rest_w=args.rest_w,
             extra=ctr,
             extra_frac=args.frac,
             state_dir=Path(args.out + "_state"),
