@@ -128,7 +128,6 @@ class HfReasoner:
     ) -> Iterator[TokenStep]:
         """Greedy decoding, one TokenStep (with the stream-layer hidden) per generated token."""
         inputs = self._inputs(frames, instruction)
-        mask = inputs["attention_mask"]
         self.streamer.reset()
         empty = np.zeros((0, self.hidden_dim), np.float32)
         logits, cache = self._forward(inputs, None)
@@ -140,6 +139,8 @@ class HfReasoner:
             yield TokenStep(k, tok, text, hidden, final)
             if final:
                 return
-            mask = torch.cat([mask, torch.ones(1, 1, dtype=mask.dtype)], dim=1)
-            step = {"input_ids": torch.tensor([[tok]]), "attention_mask": mask}
-            logits, cache = self._forward(step, cache)
+            # One sequence, no padding: every cached position is attended, so a step needs no
+            # attention mask, and without one each model derives the new token's position from
+            # its cache (Qwen2-VL adds its M-RoPE delta; a full-length mask there would give
+            # positions for the whole sequence and break at the first cached step).
+            logits, cache = self._forward({"input_ids": torch.tensor([[tok]])}, cache)

@@ -156,3 +156,85 @@ def test_llava_vlm_streams_with_image(tmp_path: Path) -> None:
     # the image matters: a different picture changes the stream-layer hidden states
     other = next(iter(r.generate(255 - frames, "walk to the desk", max_tokens=1)))
     assert not np.allclose(other.hidden, steps[0].hidden)
+
+
+QWEN_SPECIAL = ("<|image_pad|>", "<|vision_start|>", "<|vision_end|>", "<|video_pad|>")
+
+
+class TinyQwen2VLProcessor:
+    """What `Qwen2VLProcessor` does for one image: expand the image pad token to the number of
+    merged patches between vision start/end, and mark the image tokens in `mm_token_type_ids`.
+    (The real processor cannot be built here: its video half needs torchvision, which the CPU
+    torch build has no wheel beside.) The model and the image processor are the real ones."""
+
+    image_token = "<|image_pad|>"
+
+    def __init__(self, image_processor: object, tokenizer: object) -> None:
+        self.image_processor, self.tokenizer = image_processor, tokenizer
+
+    def __call__(self, images: list, text: str, return_tensors: str = "pt") -> dict:
+        enc = self.image_processor(images=images, return_tensors=return_tensors)
+        n = int(enc["image_grid_thw"][0].prod()) // self.image_processor.merge_size**2
+        wrapped = "<|vision_start|>" + self.image_token * n + "<|vision_end|>"
+        t = self.tokenizer(text.replace(self.image_token, wrapped), return_tensors=return_tensors)
+        image_id = self.tokenizer.convert_tokens_to_ids(self.image_token)
+        return {
+            "input_ids": t["input_ids"],
+            "attention_mask": t["attention_mask"],
+            "pixel_values": enc["pixel_values"],
+            "image_grid_thw": enc["image_grid_thw"],
+            "mm_token_type_ids": (t["input_ids"] == image_id).int(),
+        }
+
+
+def tiny_qwen2vl() -> HfReasoner:
+    torch.manual_seed(0)
+    tok = tiny_tokenizer(QWEN_SPECIAL)
+    ids = {t: tok.convert_tokens_to_ids(t) for t in QWEN_SPECIAL}
+    text = {
+        **text_cfg(tf.Qwen2Config, len(tok)).to_dict(),
+        "rope_parameters": {"rope_type": "default", "mrope_section": [2, 1, 1], "rope_theta": 1e4},
+    }
+    for k in ("model_type", "architectures", "transformers_version"):
+        text.pop(k, None)
+    cfg = tf.Qwen2VLConfig(
+        text_config=text,
+        vision_config={
+            "depth": 2,
+            "embed_dim": 32,
+            "hidden_size": 32,
+            "num_heads": 4,
+            "patch_size": 8,
+            "spatial_merge_size": 2,
+            "temporal_patch_size": 2,
+            "mlp_ratio": 2,
+        },
+        image_token_id=ids["<|image_pad|>"],
+        video_token_id=ids["<|video_pad|>"],
+        vision_start_token_id=ids["<|vision_start|>"],
+        vision_end_token_id=ids["<|vision_end|>"],
+    )
+    model = tf.Qwen2VLForConditionalGeneration(cfg)
+    image_cls = getattr(tf, "Qwen2VLImageProcessorPil", tf.Qwen2VLImageProcessor)
+    ip = image_cls(
+        size={"shortest_edge": 32 * 32, "longest_edge": 64 * 64},
+        patch_size=8,
+        merge_size=2,
+        temporal_patch_size=2,
+    )
+    return HfReasoner(model, tok, TinyQwen2VLProcessor(ip, tok))
+
+
+def test_qwen2vl_mrope_decoding_with_cache_matches_generate() -> None:
+    """Qwen2-VL's M-RoPE positions after the prefill come from the model's own rope deltas: the
+    token loop must build each step's inputs as `generate` does (a plain step with the full
+    attention mask breaks at the first cached token)."""
+    r = tiny_qwen2vl()
+    assert len(decoder_layers(r.model)) == 4 and r.stream_layers == (2,)
+    frames = np.random.default_rng(0).integers(0, 255, (8, 64, 64, 3), dtype=np.uint8)
+    steps = list(r.generate(frames, "walk to the desk", max_tokens=6))
+    assert len(steps) >= 2 and all(s.hidden.shape == (1, 32) for s in steps)
+    ref = reference_greedy(r, frames, "walk to the desk", len(steps))
+    assert [s.token_id for s in steps] == ref[: len(steps)]
+    other = next(iter(r.generate(255 - frames, "walk to the desk", max_tokens=1)))
+    assert not np.allclose(other.hidden, steps[0].hidden)
