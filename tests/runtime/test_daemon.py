@@ -150,8 +150,8 @@ def _metric(text: str, name: str, labels: str = "") -> float:
     return float(m.group(1)) if m else 0.0
 
 
-def _start(daemon: Daemon, duration: float, method: str = "stream") -> str:
-    r = daemon.http.post("/v1/episodes", json={"task": "vln", "scene": {"kind": "office", "seed": 1},
+def _start(daemon: Daemon, duration: float, method: str = "stream", task: str = "vln") -> str:
+    r = daemon.http.post("/v1/episodes", json={"task": task, "scene": {"kind": "office", "seed": 1},
                                                "method": method, "max_duration_s": duration})  # fmt: skip
     assert r.status_code == 201, r.text
     return str(r.json()["id"])
@@ -347,9 +347,10 @@ def test_client_that_stops_reading_is_dropped(daemon: Daemon) -> None:
     m0 = daemon.http.get("/metrics").text
     dropped0 = _metric(m0, "sparkd_ws_dropped_clients_total")
     # The episode must run long enough to send ≈ 2× the ≈ 120 kB the stalled socket's buffers
-    # can hold. (`single` used to: its robot idles while the VLM reasons; the contrast-trained
-    # VLM now says "stop" within seconds in this scene, so `stream`, which has no text stop.)
-    eid = _start(daemon, 60.0, "stream")
+    # can hold. Not a VLN one: how long those last is up to the VLM, whose "stop" ends them (the
+    # VLM of 2026-12-15 stops `stream` here after 5 s, 82 kB). A PointNav `s1` episode here runs
+    # ≈ 40 s (826 ticks, 323 kB on 2026-12-15).
+    eid = _start(daemon, 60.0, "s1", task="pointnav")
     raw = _raw_ws_handshake(daemon.port, f"/v1/episodes/{eid}/stream")
     try:
         rec = Recorder(f"ws://127.0.0.1:{daemon.port}/v1/episodes/{eid}/stream")
@@ -463,7 +464,9 @@ def test_planner_kill9_robot_stops_within_ttl_and_planner_returns(daemon: Daemon
         )
 
     async def scenario() -> Recorder:
-        eid = _start(daemon, 120.0)
+        # PointNav `s1`: a VLN episode may end by the VLM's "stop" within seconds, before the
+        # planner is back; this one runs on until the test stops it.
+        eid = _start(daemon, 120.0, "s1", task="pointnav")
         rec = Recorder(f"ws://127.0.0.1:{daemon.port}/v1/episodes/{eid}/stream")
         watch = asyncio.create_task(rec.run())
         await rec.until(
