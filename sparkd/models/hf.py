@@ -54,8 +54,10 @@ class HfReasoner:
         processor: Any | None = None,
         stream_layers: Sequence[int] | None = None,
         streaming: bool = True,
+        chat: bool = True,
     ) -> None:
         self.model = model.eval()
+        self.chat = chat  # use the checkpoint's chat template, if it has one
         self.tokenizer = tokenizer
         self.processor = processor
         self.layers = decoder_layers(model)
@@ -75,6 +77,7 @@ class HfReasoner:
         path: str | Path,
         stream_layers: Sequence[int] | None = None,
         dtype: torch.dtype = torch.float32,
+        chat: bool = True,
     ) -> HfReasoner:
         import transformers as tf
 
@@ -85,10 +88,10 @@ class HfReasoner:
                 path, local_files_only=True, dtype=dtype
             )
             processor = tf.AutoProcessor.from_pretrained(path, local_files_only=True)
-            return cls(model, processor.tokenizer, processor, stream_layers)
+            return cls(model, processor.tokenizer, processor, stream_layers, chat=chat)
         model = tf.AutoModelForCausalLM.from_pretrained(path, local_files_only=True, dtype=dtype)
         tokenizer = tf.AutoTokenizer.from_pretrained(path, local_files_only=True)
-        return cls(model, tokenizer, None, stream_layers)
+        return cls(model, tokenizer, None, stream_layers, chat=chat)
 
     @property
     def stream_layers(self) -> tuple[int, ...]:
@@ -107,12 +110,28 @@ class HfReasoner:
         self.streamer.enabled = on
 
     def _inputs(self, frames: np.ndarray | None, instruction: str) -> dict[str, torch.Tensor]:
+        """The prompt: the model's own chat format when it ships one (instruction-tuned
+        checkpoints do; for Qwen2-VL it also wraps the image in its vision start/end tokens),
+        else the bare instruction (after the image token, for a VLM)."""
         if self.processor is None or frames is None or len(frames) == 0:
-            enc = self.tokenizer(instruction, return_tensors="pt")
+            if self.chat and getattr(self.tokenizer, "chat_template", None):
+                text = self.tokenizer.apply_chat_template(
+                    [{"role": "user", "content": instruction}],
+                    add_generation_prompt=True,
+                    tokenize=False,
+                )
+                enc = self.tokenizer(text, return_tensors="pt", add_special_tokens=False)
+            else:
+                enc = self.tokenizer(instruction, return_tensors="pt")
             return {"input_ids": enc["input_ids"], "attention_mask": enc["attention_mask"]}
-        token = getattr(self.processor, "image_token", "<image>")
         images = [np.asarray(f) for f in np.asarray(frames)[-1:]]  # newest frame
-        text = f"{token} {instruction}"
+        if self.chat and getattr(self.processor, "chat_template", None):
+            content = [{"type": "image"}, {"type": "text", "text": instruction}]
+            text = self.processor.apply_chat_template(
+                [{"role": "user", "content": content}], add_generation_prompt=True, tokenize=False
+            )
+        else:
+            text = f"{getattr(self.processor, 'image_token', '<image>')} {instruction}"
         return dict(self.processor(images=images, text=text, return_tensors="pt"))
 
     def _forward(self, inputs: dict[str, Any], cache: Any) -> tuple[torch.Tensor, Any]:

@@ -15,6 +15,7 @@ from sparkd.models.hf import HfReasoner, decoder_layers, default_stream_layers  
 
 WORDS = (
     "walk to the desk chair left right ahead stop turn move forward cm degrees . , a b c d e f g"
+    " user assistant :"
 )
 
 
@@ -238,3 +239,40 @@ def test_qwen2vl_mrope_decoding_with_cache_matches_generate() -> None:
     assert [s.token_id for s in steps] == ref[: len(steps)]
     other = next(iter(r.generate(255 - frames, "walk to the desk", max_tokens=1)))
     assert not np.allclose(other.hidden, steps[0].hidden)
+
+
+CHAT = (
+    "{% for m in messages %}<s> {{ m['role'] }} : "
+    "{% if m['content'] is string %}{{ m['content'] }}{% else %}{% for c in m['content'] %}"
+    "{% if c['type'] == 'image' %}<image> {% else %}{{ c['text'] }}{% endif %}{% endfor %}"
+    "{% endif %} </s>{% endfor %}{% if add_generation_prompt %}<s> assistant :{% endif %}"
+)
+
+
+def test_chat_template_formats_the_prompt_when_the_checkpoint_has_one(tmp_path: Path) -> None:
+    """Instruction-tuned checkpoints ship a chat template; the prompt then follows it (for a VLM
+    with the image where the template puts it), and `chat=False` gives the bare instruction."""
+    path = save_causal(tmp_path, "llama")
+    tok = tf.AutoTokenizer.from_pretrained(path, local_files_only=True)
+    tok.chat_template = CHAT
+    tok.save_pretrained(path)
+    r = HfReasoner.load(path)
+    ids = r._inputs(None, "walk to the desk")["input_ids"][0].tolist()
+    assert r.tokenizer.decode(ids) == "<s> user : walk to the desk </s> <s> assistant :"
+    steps = list(r.generate(None, "walk to the desk", max_tokens=4))
+    assert [s.token_id for s in steps] == reference_greedy(r, None, "walk to the desk", 4)[:4]
+    bare = HfReasoner.load(path, chat=False)._inputs(None, "walk to the desk")["input_ids"][0]
+    assert r.tokenizer.decode(bare.tolist(), skip_special_tokens=True) == "walk to the desk"
+
+    vpath = save_llava(tmp_path)
+    proc = tf.AutoProcessor.from_pretrained(vpath, local_files_only=True)
+    proc.chat_template = CHAT
+    proc.save_pretrained(vpath)
+    v = HfReasoner.load(vpath)
+    frames = np.random.default_rng(0).integers(0, 255, (8, 64, 64, 3), dtype=np.uint8)
+    text = v.tokenizer.decode(v._inputs(frames, "walk to the desk")["input_ids"][0].tolist())
+    assert text.startswith("<s> user : <image>") and text.endswith(
+        "walk to the desk </s> <s> assistant :"
+    )
+    steps = list(v.generate(frames, "walk to the desk", max_tokens=3))
+    assert [s.token_id for s in steps] == reference_greedy(v, frames, "walk to the desk", 3)[:3]
