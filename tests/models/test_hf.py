@@ -148,13 +148,17 @@ def test_streaming_off_yields_same_tokens_without_hidden(tmp_path: Path) -> None
 
 
 def test_llava_vlm_streams_with_image(tmp_path: Path) -> None:
-    r = HfReasoner.load(save_llava(tmp_path))
+    check_vlm_stream(HfReasoner.load(save_llava(tmp_path)), max_tokens=5, min_steps=1)
+
+
+def check_vlm_stream(r: HfReasoner, max_tokens: int, min_steps: int) -> None:
+    """Token-by-token decoding with the image reproduces transformers' greedy `generate`, every
+    step carries the stream-layer hidden, and the image matters (another picture changes it)."""
     frames = np.random.default_rng(0).integers(0, 255, (8, 64, 64, 3), dtype=np.uint8)
-    steps = list(r.generate(frames, "walk to the desk", max_tokens=5))
-    assert len(steps) >= 1 and all(s.hidden.shape == (1, 32) for s in steps)
+    steps = list(r.generate(frames, "walk to the desk", max_tokens=max_tokens))
+    assert len(steps) >= min_steps and all(s.hidden.shape == (1, 32) for s in steps)
     ref = reference_greedy(r, frames, "walk to the desk", len(steps))
     assert [s.token_id for s in steps] == ref[: len(steps)]
-    # the image matters: a different picture changes the stream-layer hidden states
     other = next(iter(r.generate(255 - frames, "walk to the desk", max_tokens=1)))
     assert not np.allclose(other.hidden, steps[0].hidden)
 
@@ -227,18 +231,12 @@ def tiny_qwen2vl() -> HfReasoner:
 
 
 def test_qwen2vl_mrope_decoding_with_cache_matches_generate() -> None:
-    """Qwen2-VL's M-RoPE positions after the prefill come from the model's own rope deltas: the
-    token loop must build each step's inputs as `generate` does (a plain step with the full
-    attention mask breaks at the first cached token)."""
+    """Qwen2-VL's M-RoPE positions after the prefill come from the model's own rope deltas and
+    its cache: a decoding step that passed the full-length attention mask got positions for the
+    whole sequence and broke at the first cached token."""
     r = tiny_qwen2vl()
     assert len(decoder_layers(r.model)) == 4 and r.stream_layers == (2,)
-    frames = np.random.default_rng(0).integers(0, 255, (8, 64, 64, 3), dtype=np.uint8)
-    steps = list(r.generate(frames, "walk to the desk", max_tokens=6))
-    assert len(steps) >= 2 and all(s.hidden.shape == (1, 32) for s in steps)
-    ref = reference_greedy(r, frames, "walk to the desk", len(steps))
-    assert [s.token_id for s in steps] == ref[: len(steps)]
-    other = next(iter(r.generate(255 - frames, "walk to the desk", max_tokens=1)))
-    assert not np.allclose(other.hidden, steps[0].hidden)
+    check_vlm_stream(r, max_tokens=6, min_steps=2)
 
 
 CHAT = (
