@@ -28,9 +28,13 @@ from sparkd.models.checkpoint import (
 )
 from sparkd.models.critic import SafetyCritic
 from sparkd.models.layers import Block, sinusoidal
-from sparkd.models.obs import ObsEncoder, goal_features, rgbd_tensor
+from sparkd.models.obs import ObsEncoder, depth_channel, goal_features, rgbd_tensor
 
 NONE, POINT, LANG = 0, 1, 2  # goal modalities m
+
+# (previous depth (B, 1, S, S) in [0, 1], ego-motion (B, 3) robot-frame dx, dy (m), dyaw (rad))
+Motion = tuple[torch.Tensor, torch.Tensor]
+EGO_SCALE = (2.0, 2.0, 1.0)  # odometry over 0.5 s is ≲ 0.5 m: brought to order one
 
 
 @dataclass(frozen=True)
@@ -50,6 +54,10 @@ class PlannerConfig:
     safe_threshold: float = -1.0  # "filter": critic scores below this are vetoed
     # "filter": also veto all but this best-scored share; "mode": the share nearest the mode
     keep_fraction: float = 1.0
+    # the depth frame `MOTION_GAP_S` earlier as a fifth image channel and the odometry since then
+    # added to every observation token (as the motion-aware critic has), so the flow can tell a
+    # walker closing in from one walking away; see `with_motion`
+    motion: bool = False
 
 
 @dataclass(frozen=True)
@@ -78,7 +86,10 @@ class FlowPlannerNet(nn.Module):
         super().__init__()
         self.cfg = cfg
         d = cfg.d
-        self.encoder = ObsEncoder(cfg.enc_channels, d, cfg.image_size)
+        self.encoder = ObsEncoder(
+            cfg.enc_channels, d, cfg.image_size, in_channels=5 if cfg.motion else 4
+        )
+        self.ego = nn.Linear(3, d) if cfg.motion else None
         self.none_token = nn.Parameter(torch.zeros(1, d))
         self.w_g = nn.Linear(cfg.goal_dim, d)  # point goal projection W_g
         self.modality = nn.Embedding(3, d)
@@ -95,9 +106,24 @@ class FlowPlannerNet(nn.Module):
         nn.init.normal_(self.none_token, std=0.02)
         nn.init.zeros_(self.traj_out.weight)
         nn.init.zeros_(self.traj_out.bias)
+        if self.ego is not None:  # zero at init: a widened planner starts as its source
+            nn.init.zeros_(self.ego.weight)
+            nn.init.zeros_(self.ego.bias)
         self.register_buffer("scale", torch.tensor(cfg.traj_scale, dtype=torch.float32))
 
     # --- condition c_t ---------------------------------------------------------------------
+    def encode(self, rgbd: torch.Tensor, motion: Motion | None = None) -> torch.Tensor:
+        """rgbd (B, 4, S, S) [+ motion] -> z_obs (B, T_obs, d); `motion` is ignored without
+        `cfg.motion`, and None there means "nothing moved" (the current depth, zero odometry)."""
+        if self.ego is None:
+            return self.encoder(rgbd)  # type: ignore[no-any-return]
+        if motion is None:
+            motion = (rgbd[:, 3:4], torch.zeros(rgbd.shape[0], 3))
+        prev, ego = motion
+        z = self.encoder(torch.cat([rgbd, prev.expand(rgbd.shape[0], -1, -1, -1)], dim=1))
+        e = self.ego(ego.expand(rgbd.shape[0], -1) * torch.tensor(EGO_SCALE))  # (B, d)
+        return z + e[:, None]  # type: ignore[no-any-return]
+
     def goal_tokens(
         self,
         modality: torch.Tensor,  # (B,) NONE | POINT | LANG
@@ -150,10 +176,11 @@ class FlowPlannerNet(nn.Module):
         modality: torch.Tensor,  # (B,)
         point: torch.Tensor | None = None,  # (B, goal_dim)
         slots: torch.Tensor | None = None,  # (B, N, d)
+        motion: Motion | None = None,
     ) -> torch.Tensor:
         b = traj.shape[0]
         z_g, mask_g = self.goal_tokens(modality, point, slots)
-        z_obs = self.encoder(rgbd)  # (B, T_obs, d)
+        z_obs = self.encode(rgbd, motion)  # (B, T_obs, d)
         mask = torch.cat(
             [torch.zeros(b, z_obs.shape[1], dtype=torch.bool, device=traj.device), mask_g], dim=1
         )
@@ -182,6 +209,24 @@ class FlowPlannerNet(nn.Module):
             s = torch.full((n,), j / steps)
             tau = tau + self.velocity(tau, s, ctx_kv) / steps
         return tau * self.scale
+
+
+def with_motion(net: FlowPlannerNet) -> FlowPlannerNet:
+    """A copy of `net` widened to `PlannerConfig.motion`: the previous-depth channel's first-conv
+    weights and the odometry projection start at zero, so it plans exactly as `net` until trained."""
+    import dataclasses
+
+    if net.cfg.motion:
+        raise ValueError("the planner already has the motion input")
+    wide = FlowPlannerNet(dataclasses.replace(net.cfg, motion=True))
+    state = {k: v.clone() for k, v in net.state_dict().items()}
+    key = "encoder.net.0.weight"
+    w = state[key]  # (C, 4, k, k)
+    state[key] = torch.cat([w, torch.zeros_like(w[:, :1])], dim=1)
+    missing, unexpected = wide.load_state_dict(state, strict=False)
+    if unexpected or set(missing) != {"ego.weight", "ego.bias"}:
+        raise RuntimeError(f"widening failed: missing {missing}, unexpected {unexpected}")
+    return wide
 
 
 class FlowPlanner:
@@ -220,6 +265,13 @@ class FlowPlanner:
     @property
     def slot_shape(self) -> tuple[int, int]:
         return (self.cfg.n_slots, self.cfg.d)
+
+    def motion_tensor(self, prev_depth: np.ndarray | None, ego: np.ndarray | None) -> Motion | None:
+        """Numpy previous depth (h,w) m and ego-motion (3,) -> the network's motion input."""
+        if not self.cfg.motion or prev_depth is None or ego is None:
+            return None
+        e = torch.from_numpy(np.asarray(ego, dtype=np.float32).reshape(1, 3))
+        return depth_channel(prev_depth, self.cfg.image_size), e
 
     def _goal(self, goal: Goal) -> torch.Tensor:
         net = self.net
@@ -278,10 +330,10 @@ class FlowPlanner:
     ) -> PlanResult:
         """rgb uint8 (h,w,3), depth (h,w) m, goal -> τ* (H,3), candidates (Nc,H,3), scores (Nc,).
 
-        `prev_depth` / `ego`: the motion-aware critic's previous frame and odometry (see
-        `sparkd.models.critic`); ignored when the critic has no motion input."""
+        `prev_depth` / `ego`: the previous frame and odometry of the motion-aware critic and
+        planner (see `sparkd.models.critic`); ignored by a model without motion input."""
         rgbd = rgbd_tensor(rgb, depth, self.cfg.image_size)  # (1, 4, S, S)
-        z_obs = self.net.encoder(rgbd)  # (1, T_obs, d), once per plan
+        z_obs = self.net.encode(rgbd, self.motion_tensor(prev_depth, ego))  # once per plan
         ctx_kv = self.net.context_kv(z_obs, self._goal(goal))
         gen = torch.Generator().manual_seed(int(seed))
         scale = self.noise_scale if noise_scale is None else noise_scale

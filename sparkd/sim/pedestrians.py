@@ -72,7 +72,17 @@ def patrol_route(
         if _segment_clear(esdf, a, b, settings.radius * 0.9):
             pieces.append(b[None])
             continue
-        path = np.asarray(scene.shortest_path(a, b), dtype=np.float64).reshape(-1, 2)
+        try:
+            path = np.asarray(scene.shortest_path(a, b), dtype=np.float64).reshape(-1, 2)
+        except ValueError:
+            # patrols are built on the walkers' own grid (`Scene.walker_path`, which
+            # `sparkd.sim.patrols` uses), and a leg can lie outside the robot's traversable
+            # space that `shortest_path` plans in (train seed 8133): route it as it was built
+            try:
+                path = np.asarray(scene.walker_path(a, b, settings.radius + 0.05))
+            except ValueError:
+                path = np.stack([a, b])  # walked straight; ORCA keeps the walker off the wall
+            path = path.reshape(-1, 2).astype(np.float64)
         if len(path) < 2:
             pieces.append(b[None])
             continue

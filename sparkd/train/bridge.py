@@ -127,7 +127,7 @@ def per_sample_flow_loss(
     noise tau_0 and flow time s shared between the sets: [(B,), ...]."""
     b = traj.shape[0]
     modality = torch.full((b,), LANG)
-    z_obs = planner.encoder(rgbd)
+    z_obs = planner.encode(rgbd)
     tau1 = traj / planner.scale
     tau0 = torch.randn_like(tau1)
     s = torch.rand(b)

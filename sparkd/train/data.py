@@ -44,6 +44,9 @@ class DataSettings:
     # expert's relabel of the visited state.
     policy: str | None = None
     beta: float = 0.2
+    # share of pedestrians that do not see the robot in these rollouts (None: the world's own,
+    # 0.15); raised, it makes walkers closing in on the robot, and the expert's escapes, common
+    distracted_share: float | None = None
 
 
 # --- trajectory perturbations (critic negatives and DAgger noise) -------------------------------
@@ -201,6 +204,15 @@ def find_target(spec: Any, scene: Any) -> Any | None:
 
 
 # --- one episode ---------------------------------------------------------------------------------
+def _world_settings(settings: DataSettings) -> Any:
+    from sparkd.sim.config import SimSettings
+    from sparkd.sim.world import WorldSettings
+
+    if settings.distracted_share is None:
+        return None
+    return WorldSettings(sim=SimSettings(ped_distracted_share=settings.distracted_share))
+
+
 def rollout(spec: Any, settings: DataSettings, episode_index: int) -> dict[str, np.ndarray]:
     """Samples of one episode (arrays with a leading sample axis) and its expert outcome."""
     from sparkd.sim.expert import Expert
@@ -208,7 +220,7 @@ def rollout(spec: Any, settings: DataSettings, episode_index: int) -> dict[str, 
     from sparkd.sim.world import World
 
     rng = np.random.default_rng([settings.seed, int(spec.seed), episode_index])
-    world = World(spec)
+    world = World(spec, _world_settings(settings))
     expert = Expert(world)
     target = find_target(spec, world.scene)
     half_fov = math.radians(world.settings.sim.fov_deg) / 2

@@ -109,3 +109,19 @@ def test_distracted_pedestrian_walks_into_a_standing_robot() -> None:
     again = Crowd(scene, [patrol] * 10, dataclasses.replace(st, distracted_share=0.5), 7, c)
     same = Crowd(scene, [patrol] * 10, dataclasses.replace(st, distracted_share=0.5), 7, c)
     assert 0 < again.distracted.sum() < 10 and (again.distracted == same.distracted).all()
+
+
+def test_a_patrol_leg_outside_the_robots_space_is_routed_on_the_walkers_grid() -> None:
+    """Train seed 8133 has a patrol leg that the scene's geodesic field (the robot's
+    traversable space) cannot connect; the world used to fail to build."""
+    from sparkd.sim.config import SimSettings
+    from sparkd.sim.episodes import make_episode
+    from sparkd.sim.world import World
+
+    s = SimSettings()
+    spec = make_episode("pointnav", "train", s.split_range("train")[0] + 8133, s)
+    world = World(spec)
+    assert all(np.isfinite(r).all() and len(r) >= 2 for r in world.crowd.routes)
+    for _ in range(20):
+        world.step(None)
+    assert np.isfinite(world.pedestrian_states()).all()
