@@ -132,6 +132,15 @@ class ReasonerSettings(Section):
     max_tokens: int = Field(default=32, ge=1, le=4096)
     frames: int = Field(default=8, ge=1, le=64)
     stream_layers: list[int] | None = None  # decoder layers to stream; None = the model's default
+    # "embedded": the shipped VLM (or the checkpoint folder `model_path`); "hf": a transformers
+    # VLM or causal LM from the local folder `model_path` (extra `hf`), which needs a bridge
+    # trained on its hidden states (`sparkd train bridge --hf PATH --out DIR`)
+    backend: Literal["embedded", "hf"] = "embedded"
+    model_path: Path | None = None
+    bridge_checkpoint: Path | None = None  # None = the shipped bridge (embedded VLM only)
+    meanpool_checkpoint: Path | None = None  # the `meanpool` method's bridge, likewise
+    device: str = "cpu"  # hf: torch device of the model (e.g. "cuda")
+    dtype: Literal["float32", "float16", "bfloat16"] = "float32"  # hf: weights' dtype
 
     @field_validator("stream_layers")
     @classmethod
@@ -139,6 +148,18 @@ class ReasonerSettings(Section):
         if value is not None and (not value or len(value) > 64 or min(value) < 0):
             raise ValueError("stream_layers must be 1..64 non-negative layer indices")
         return value
+
+    @model_validator(mode="after")
+    def _hf(self) -> ReasonerSettings:
+        if self.backend == "hf" and (self.model_path is None or self.bridge_checkpoint is None):
+            raise ValueError(
+                "backend hf needs model_path (a local transformers model folder) and "
+                "bridge_checkpoint (a bridge trained on its hidden states: "
+                "sparkd train bridge --hf PATH --out DIR)"
+            )
+        if self.backend == "embedded" and self.device != "cpu":
+            raise ValueError("the embedded VLM runs on the CPU; device is for backend hf")
+        return self
 
 
 class LatencySettings(Section):

@@ -40,6 +40,15 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         "--threads", type=int, default=1, help="torch threads (1: fastest on a shared 2-core box)"
     )
     p.add_argument("--json", action="store_true", help="print the training metadata as JSON")
+    p.add_argument(
+        "--hf",
+        default=None,
+        metavar="PATH",
+        help="bridge stage: train the bridges on the hidden states of this local transformers "
+        "model (for `reasoner.backend: hf`) against the shipped, frozen planner; needs --out",
+    )
+    p.add_argument("--hf-device", default="cpu", help="torch device of the --hf model")
+    p.add_argument("--hf-tokens", type=int, default=24, help="answer tokens per sample (--hf)")
     p.set_defaults(func=run)
 
 
@@ -74,6 +83,11 @@ def run(args: argparse.Namespace) -> int:
     from sparkd.models.checkpoint import ASSETS
 
     torch.set_num_threads(args.threads)
+    if args.hf is not None and (args.stage != "bridge" or not args.out):
+        raise SystemExit(
+            "--hf trains only the bridge stage, into a folder of its own: "
+            "sparkd train bridge --hf PATH --out DIR (the shipped bridges fit the embedded VLM)"
+        )
     root = Path(args.out) if args.out else ASSETS
     ddir = Path(args.data_dir)
     stages = ["data", "planner", "critic", "vlm", "bridge"] if args.stage == "all" else [args.stage]
@@ -152,6 +166,8 @@ def _run_stage(stage: str, args: argparse.Namespace, root: Path, ddir: Path) -> 
             val=val,
             data_meta=files,
         )
+    if stage == "bridge" and args.hf is not None:
+        return _hf_bridges(args, root, ddir, files, vln_path, pn_path)
     if stage == "bridge":
         from sparkd.models.planner import FlowPlanner
         from sparkd.models.vlm import VlmReasoner
@@ -199,3 +215,48 @@ def _run_stage(stage: str, args: argparse.Namespace, root: Path, ddir: Path) -> 
         )
         return out
     raise ValueError(f"unknown stage {stage!r}")
+
+
+def _hf_bridges(
+    args: argparse.Namespace,
+    root: Path,
+    ddir: Path,
+    files: dict[str, Any],
+    vln_path: Path,
+    pn_path: Path,
+) -> dict[str, Any]:
+    """Both bridges on the hidden states of the `--hf` model; the shipped planner stays frozen
+    (it is shared with the embedded VLM), so only the bridges learn to speak its language."""
+    from sparkd.models.hf import HfReasoner
+    from sparkd.models.planner import FlowPlanner
+    from sparkd.train.bridge import hf_hidden, train_bridge
+    from sparkd.train.data import load
+
+    for f in (vln_path, pn_path):
+        if not f.exists():
+            raise SystemExit(f"no training data at {f}: run `sparkd train data` first")
+    vln = load(vln_path)
+    vln = {k: v for k, v in vln.items() if len(v) == len(vln["episode"])}
+    reasoner = HfReasoner.load(args.hf, device=args.hf_device)
+    _, hidden, lengths = hf_hidden(reasoner, vln, args.hf_tokens, progress=True)
+    planner = FlowPlanner.load().net
+    meta = {**files, "hf_model": str(args.hf)}
+    out: dict[str, Any] = {}
+    for kind, name in (("xattn", "bridge"), ("meanpool", "bridge_meanpool")):
+        out[kind] = train_bridge(
+            planner,
+            vln,
+            hidden,
+            lengths,
+            vln,
+            root / name,
+            kind=kind,
+            train_planner=False,
+            steps=_steps(args, name),
+            seed=args.seed,
+            resume=args.resume,
+            state_dir=ddir / "state",
+            progress=True,
+            data_meta=meta,
+        )
+    return out

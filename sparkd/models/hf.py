@@ -6,7 +6,8 @@ config with a `vision_config`: LLaVA, Qwen2-VL, …) through `AutoModelForImageT
 processor. The `HiddenStreamer` hooks the same upper-middle layer subset of the language model's
 decoder layers as the embedded reasoner (paper: 16–23 of 32 -> [n/2, 3n/4)), and `generate`
 decodes greedily one token per forward pass with the model's KV cache, yielding the same
-`TokenStep`s as `sparkd.models.vlm.VlmReasoner`.
+`TokenStep`s as `sparkd.models.vlm.VlmReasoner`. `device` puts the model on an accelerator
+(inputs follow it; the streamed hidden states come back to the CPU as float32).
 """
 
 from __future__ import annotations
@@ -55,8 +56,10 @@ class HfReasoner:
         stream_layers: Sequence[int] | None = None,
         streaming: bool = True,
         chat: bool = True,
+        device: str | torch.device = "cpu",
     ) -> None:
-        self.model = model.eval()
+        self.device = torch.device(device)
+        self.model = model.to(self.device).eval()
         self.chat = chat  # use the checkpoint's chat template, if it has one
         self.tokenizer = tokenizer
         self.processor = processor
@@ -78,6 +81,7 @@ class HfReasoner:
         stream_layers: Sequence[int] | None = None,
         dtype: torch.dtype = torch.float32,
         chat: bool = True,
+        device: str | torch.device = "cpu",
     ) -> HfReasoner:
         import transformers as tf
 
@@ -88,10 +92,12 @@ class HfReasoner:
                 path, local_files_only=True, dtype=dtype
             )
             processor = tf.AutoProcessor.from_pretrained(path, local_files_only=True)
-            return cls(model, processor.tokenizer, processor, stream_layers, chat=chat)
+            return cls(
+                model, processor.tokenizer, processor, stream_layers, chat=chat, device=device
+            )
         model = tf.AutoModelForCausalLM.from_pretrained(path, local_files_only=True, dtype=dtype)
         tokenizer = tf.AutoTokenizer.from_pretrained(path, local_files_only=True)
-        return cls(model, tokenizer, None, stream_layers, chat=chat)
+        return cls(model, tokenizer, None, stream_layers, chat=chat, device=device)
 
     @property
     def stream_layers(self) -> tuple[int, ...]:
@@ -134,7 +140,16 @@ class HfReasoner:
             text = f"{getattr(self.processor, 'image_token', '<image>')} {instruction}"
         return dict(self.processor(images=images, text=text, return_tensors="pt"))
 
+    def _to_device(self, v: Any) -> Any:
+        """A tensor input on the model's device; images (floating point) also in its dtype."""
+        if not torch.is_tensor(v):
+            return v
+        if v.is_floating_point():
+            return v.to(self.device, dtype=self.model.dtype)
+        return v.to(self.device)
+
     def _forward(self, inputs: dict[str, Any], cache: Any) -> tuple[torch.Tensor, Any]:
+        inputs = {k: self._to_device(v) for k, v in inputs.items()}
         with torch.inference_mode():
             out = self.model(**inputs, **{self._cache_kw: cache}, use_cache=True)
         new_cache = getattr(out, "cache", None)
@@ -152,7 +167,7 @@ class HfReasoner:
         logits, cache = self._forward(inputs, None)
         for k in range(1, max_tokens + 1):
             tok = int(logits[0, -1].argmax())
-            hidden = self.streamer.step()[0].numpy() if self.streaming else empty  # (L, D)
+            hidden = self.streamer.step()[0].cpu().numpy() if self.streaming else empty  # (L, D)
             final = tok in self.eos_ids or k == max_tokens
             text = self.tokenizer.decode([tok])
             yield TokenStep(k, tok, text, hidden, final)

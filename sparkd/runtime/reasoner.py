@@ -9,6 +9,11 @@ the bridge over H^(1:k) and publishes `bridge/slots` (also written to the shared
 the cycle. `single` only streams tokens (the simulator executes the final text action); `s1`
 needs no reasoner, which then idles.
 
+Backends (`reasoner.backend`): the embedded VLM (shipped, or the checkpoint `model_path`), or a
+`transformers` model from the local folder `model_path` (`sparkd.models.hf.HfReasoner`), whose
+bridge (`bridge_checkpoint`, and `meanpool_checkpoint` for that method) must have been trained
+on its hidden states: their width and the number of streamed layers are checked at start-up.
+
 Clock. Under the wall clock everything is published as soon as it is computed. Under the sim
 clock the whole cycle is computed within one tick and each output is stamped
 `available = start + cost` (latency model: prefill, then per token the token and bridge costs);
@@ -54,7 +59,6 @@ class Reasoner:
     def __init__(self, comp: Component) -> None:
         import torch
 
-        from sparkd.models.bridge import LatentBridge
         from sparkd.models.vlm import VlmReasoner
 
         self.comp = comp
@@ -64,11 +68,26 @@ class Reasoner:
         )  # a model without a shipped checkpoint is the same random one everywhere
         self.min_cycle = float(rcfg.get("min_cycle_s", 0.5))
         self.max_tokens = rcfg.get("max_tokens")
-        self.vlm = VlmReasoner.load(rcfg.get("checkpoint"))
-        self._bridge_cls = LatentBridge
-        self._bridges: dict[str, Any] = {"xattn": LatentBridge.load(rcfg.get("bridge_checkpoint"))}
+        self.backend = str(rcfg.get("backend", "embedded"))
+        self.vlm: Any
+        if self.backend == "hf":
+            from sparkd.models.hf import HfReasoner
+
+            self.vlm = HfReasoner.load(
+                str(rcfg["model_path"]),
+                stream_layers=rcfg.get("stream_layers"),
+                dtype=getattr(torch, str(rcfg.get("dtype", "float32"))),
+                device=str(rcfg.get("device", "cpu")),
+            )
+        else:
+            self.vlm = VlmReasoner.load(rcfg.get("model_path") or rcfg.get("checkpoint"))
+        self._bridge_paths = {
+            "xattn": rcfg.get("bridge_checkpoint"),
+            "meanpool": rcfg.get("meanpool_checkpoint"),
+        }
+        self._bridges: dict[str, Any] = {}
         layers = len(self.vlm.stream_layers)
-        probe = self._bridges["xattn"](np.zeros((1, layers, self.vlm.hidden_dim), np.float32))
+        probe = self.bridge("xattn")(np.zeros((1, layers, self.vlm.hidden_dim), np.float32))
         self.slot_shape: tuple[int, int] = tuple(probe.shape)  # type: ignore[assignment]
         name = slot_buffer_name(comp.keys.prefix, comp.keys.robot)
         _unlink_stale(name)
@@ -100,6 +119,7 @@ class Reasoner:
         self._episode = ""  # of the frames kept
         self._ctl_episode = ""  # of the episode control last seen
         self.discarded = 0  # outputs of an ended episode's cycle, never released
+        self.cycles_refused = 0  # cycles a method could not run (no bridge for it)
         self.cycle = 0
         self.pending: deque[Out] = deque()
         self.next_start = -1e18
@@ -108,8 +128,15 @@ class Reasoner:
         self.latency = LatencyModel.from_spec("zero")
 
     def bridge(self, kind: str) -> Any:
+        """The bridge of `kind`, loaded on first use (`load_bridge`)."""
         if kind not in self._bridges:
-            self._bridges[kind] = self._bridge_cls.load(kind=kind)
+            self._bridges[kind] = load_bridge(
+                self._bridge_paths.get(kind),
+                kind,
+                self.backend,
+                len(self.vlm.stream_layers),
+                self.vlm.hidden_dim,
+            )
         return self._bridges[kind]
 
     def _collect_frame(self, now: float) -> Obs | None:
@@ -189,7 +216,13 @@ class Reasoner:
         kind = "meanpool" if method == "meanpool" else "xattn"
         per_token = method in ("stream", "meanpool")
         use_bridge = method != "single"
-        bridge = self.bridge(kind) if use_bridge else None
+        try:
+            bridge = self.bridge(kind) if use_bridge else None
+        except ValueError as e:  # e.g. hf without a meanpool bridge: this method cannot run
+            if not self.cycles_refused:
+                log.error("cycles not run (counted in cycles_refused): %s", e)
+            self.cycles_refused += 1
+            return
         layers = tuple(int(x) for x in self.vlm.stream_layers)
         hist: list[np.ndarray] = []
         t = start
@@ -266,6 +299,27 @@ class Reasoner:
             self.pending.append(out)
 
 
+def load_bridge(path: Any, kind: str, backend: str, n_layers: int, hidden_dim: int) -> Any:
+    """The `kind` bridge at `path` (None: the shipped one, embedded VLM only), checked to take
+    the `n_layers` × `hidden_dim` hidden states the VLM streams; ValueError says what is wrong."""
+    from sparkd.models.bridge import LatentBridge
+
+    if path is None and backend == "hf":
+        key = "bridge_checkpoint" if kind == "xattn" else f"{kind}_checkpoint"
+        raise ValueError(
+            f"backend hf has no {kind} bridge: set reasoner.{key} to one trained on this "
+            "model's hidden states (sparkd train bridge --hf PATH --out DIR)"
+        )
+    bridge = LatentBridge.load(None if path is None else str(path), kind=kind)
+    have = (bridge.cfg.n_layers, bridge.cfg.hidden_dim)
+    if have != (n_layers, hidden_dim):
+        raise ValueError(
+            f"the {kind} bridge {path or '(shipped)'} takes {have[0]} layers × {have[1]} wide "
+            f"hidden states, but the VLM streams {n_layers} × {hidden_dim}"
+        )
+    return bridge
+
+
 def _unlink_stale(name: str) -> None:
     """A reasoner killed with -9 leaves its block behind; the new one replaces it."""
     path = f"/dev/shm/{name}"
@@ -281,6 +335,7 @@ def main(comp: Component) -> None:
         "cycle": float(r.cycle),
         "obs_barrier_timeouts": float(r.obs.timeouts),
         "outputs_discarded": float(r.discarded),
+        "cycles_refused": float(r.cycles_refused),
     }
     for now in comp.ticks(0.01):
         r.step(now)

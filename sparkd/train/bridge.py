@@ -73,6 +73,34 @@ def vlm_hidden(
     return toks, hid, lengths
 
 
+def hf_hidden(
+    r: Any, data: dict[str, np.ndarray], max_tokens: int = 24, progress: bool = False
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """`vlm_hidden` for a `sparkd.models.hf.HfReasoner`: its own greedy answer to every VLN
+    sample (the sample's 8-frame history, its instruction), one sample at a time, exactly as the
+    reasoner process streams it. tokens (S, K), hidden (S, K, L, D) float16, lengths (S,)."""
+    from sparkd.train.data import history_index
+
+    hist = history_index(data["episode"], 8)
+    n, n_l, d = len(hist), len(r.stream_layers), r.hidden_dim
+    toks = np.zeros((n, max_tokens), np.int64)
+    hid = np.zeros((n, max_tokens, n_l, d), np.float16)
+    lengths = np.zeros(n, np.int32)
+    r.streaming = True
+    it: Any = range(n)
+    if progress:
+        from tqdm import tqdm
+
+        it = tqdm(it, desc="hf hidden", dynamic_ncols=True)
+    for i in it:
+        frames = data["rgb"][hist[i]]
+        for step in r.generate(frames, str(data["instruction"][i]), max_tokens):
+            toks[i, step.k - 1] = step.token_id
+            hid[i, step.k - 1] = step.hidden.astype(np.float16)
+            lengths[i] = step.k
+    return toks, hid, lengths
+
+
 def heading_labels(answers: np.ndarray) -> np.ndarray:
     """Index into HEADINGS of each answer's `head <dir>` clause (-1 if it has none)."""
     out = np.full(len(answers), -1, np.int64)

@@ -48,14 +48,15 @@ def _port() -> int:
 
 
 class Daemon:
-    def __init__(self) -> None:
+    def __init__(self, *extra: str) -> None:
+        """`extra`: more `sparkd serve` arguments (e.g. `--set key=value`)."""
         self.port, self.zport = _port(), _port()
         self.url = f"http://127.0.0.1:{self.port}"
         self.zenoh = f"tcp/127.0.0.1:{self.zport}"
         env = {k: v for k, v in os.environ.items() if not k.startswith("SPARKD_")}
         self.proc = subprocess.Popen(
             [sys.executable, "-m", "sparkd", "serve", "--port", str(self.port),
-             "--zenoh-listen", self.zenoh, "--clock", "sim", "--set", f"clock.dt={DT}"],
+             "--zenoh-listen", self.zenoh, "--clock", "sim", "--set", f"clock.dt={DT}", *extra],
             cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
         )  # fmt: skip
         self.http = httpx.Client(base_url=self.url, timeout=60)
