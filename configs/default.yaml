@@ -33,6 +33,12 @@ reasoner:
   max_tokens: 32
   frames: 8
   stream_layers: null   # decoder layers streamed; null = the model's default
+  backend: embedded     # embedded | hf (a local transformers model, extra `hf`; docs/deploy.md)
+  model_path: null      # embedded: a VLM checkpoint folder (null = shipped); hf: the model folder
+  bridge_checkpoint: null    # null = the shipped bridge (embedded only; hf needs its own)
+  meanpool_checkpoint: null  # the `meanpool` method's bridge, likewise
+  device: cpu           # hf only, e.g. cuda
+  dtype: float32        # hf only: float32 | float16 | bfloat16
 latency:
   model: zero           # zero | measured | profile:NAME (configs/latency/NAME.yaml)
   scale: 1.0            # multiplies measured costs
