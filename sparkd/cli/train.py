@@ -167,7 +167,7 @@ def _run_stage(stage: str, args: argparse.Namespace, root: Path, ddir: Path) -> 
             data_meta=files,
         )
     if stage == "bridge" and args.hf is not None:
-        return _hf_bridges(args, root, ddir, files, vln_path, pn_path)
+        return _hf_bridges(args, root, ddir, {**files, "files": [str(vln_path)]}, vln_path)
     if stage == "bridge":
         from sparkd.models.planner import FlowPlanner
         from sparkd.models.vlm import VlmReasoner
@@ -223,7 +223,6 @@ def _hf_bridges(
     ddir: Path,
     files: dict[str, Any],
     vln_path: Path,
-    pn_path: Path,
 ) -> dict[str, Any]:
     """Both bridges on the hidden states of the `--hf` model; the shipped planner stays frozen
     (it is shared with the embedded VLM), so only the bridges learn to speak its language."""
@@ -232,9 +231,8 @@ def _hf_bridges(
     from sparkd.train.bridge import hf_hidden, train_bridge
     from sparkd.train.data import load
 
-    for f in (vln_path, pn_path):
-        if not f.exists():
-            raise SystemExit(f"no training data at {f}: run `sparkd train data` first")
+    if not vln_path.exists():
+        raise SystemExit(f"no training data at {vln_path}: run `sparkd train data` first")
     vln = load(vln_path)
     vln = {k: v for k, v in vln.items() if len(v) == len(vln["episode"])}
     reasoner = HfReasoner.load(args.hf, device=args.hf_device)

@@ -49,7 +49,6 @@ def hf_setup(tmp_path_factory: pytest.TempPathFactory) -> Iterator[tuple[Path, P
     model = save_llava(tmp)
     data = tmp / "data"
     generate("vln", "train", 2, data / "train_vln.npz", workers=1)
-    generate("pointnav", "train", 1, data / "train_pointnav.npz", workers=1)
     out = tmp / "assets"
     run = subprocess.run(
         [sys.executable, "-m", "sparkd", "train", "bridge", "--hf", str(model), "--out", str(out),
@@ -68,6 +67,16 @@ def test_cli_refuses_to_overwrite_the_shipped_bridges_with_an_hf_one(tmp_path: P
         cwd=ROOT, capture_output=True, text=True, timeout=120,
     )  # fmt: skip
     assert run.returncode != 0 and "--out DIR" in run.stderr
+
+
+def test_cli_says_which_training_data_is_missing(tmp_path: Path) -> None:
+    run = subprocess.run(
+        [sys.executable, "-m", "sparkd", "train", "bridge", "--hf", str(tmp_path), "--out",
+         str(tmp_path / "out"), "--data-dir", str(tmp_path / "none")],
+        cwd=ROOT, capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert run.returncode != 0 and "run `sparkd train data` first" in run.stderr
+    assert not (tmp_path / "out").exists()
 
 
 def test_cli_trains_bridges_on_the_hf_models_hidden_states(hf_setup: tuple[Path, Path]) -> None:
