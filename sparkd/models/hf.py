@@ -85,6 +85,11 @@ class HfReasoner:
     ) -> HfReasoner:
         import transformers as tf
 
+        if not (Path(path) / "config.json").is_file():
+            raise FileNotFoundError(
+                f"no transformers model at {path} (a local folder written by save_pretrained, "
+                "with config.json; models are never downloaded)"
+            )
         path = str(path)
         config = tf.AutoConfig.from_pretrained(path, local_files_only=True)
         if getattr(config, "vision_config", None) is not None:

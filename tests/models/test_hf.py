@@ -209,3 +209,8 @@ def test_hf_hidden_records_what_the_reasoner_streams(tmp_path: Path) -> None:
         ]
         want = np.stack([s.hidden for s in steps])
         np.testing.assert_allclose(hid[i, : len(steps)], want, rtol=2e-3, atol=2e-3)
+
+
+def test_a_missing_model_folder_is_a_clear_error(tmp_path: Path) -> None:
+    with pytest.raises(FileNotFoundError, match=r"no transformers model at .*missing"):
+        HfReasoner.load(tmp_path / "missing")
