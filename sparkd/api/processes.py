@@ -23,6 +23,7 @@ async def list_processes(d: DaemonDep) -> list[ProcessView]:
             heartbeat_age_s=None if p.last_heartbeat is None else max(0.0, now - p.last_heartbeat),
             alive=p.alive,
             exit_code=p.exit_code,
+            last_error=p.last_error,
         )
         for p in d.supervisor.snapshot()
     ]

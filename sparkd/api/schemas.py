@@ -89,6 +89,7 @@ class ProcessView(BaseModel):
     heartbeat_age_s: float | None
     alive: bool
     exit_code: int | None
+    last_error: str | None = None  # the child's last stderr line before it last failed
 
 
 class ClockView(BaseModel):

@@ -56,6 +56,9 @@ class ProcessInfo:
     alive: bool  # liveliness token present
     exit_code: int | None
     started_at: float | None
+    # the last line the child wrote to stderr before it last exited with an error (for a
+    # Python child: the exception), so a crash loop says why without reading the daemon's log
+    last_error: str | None = None
 
 
 class ManagedProcess:
@@ -72,6 +75,8 @@ class ManagedProcess:
         self.started_at: float | None = None
         self.stopping = False
         self.exited = asyncio.Event()  # set when the process has stopped for good
+        self.last_error: str | None = None
+        self.last_line: str | None = None  # of the running child's stderr
 
     @property
     def pid(self) -> int | None:
@@ -87,6 +92,7 @@ class ManagedProcess:
             alive=self.alive,
             exit_code=self.exit_code,
             started_at=self.started_at,
+            last_error=self.last_error,
         )
 
 
@@ -213,8 +219,21 @@ class Supervisor:
             *mp.spec.argv,
             env=env,
             stdin=asyncio.subprocess.DEVNULL,
+            stderr=asyncio.subprocess.PIPE,  # forwarded line by line (`_pump_stderr`)
             start_new_session=True,  # own process group: killpg reaches its children too
         )
+
+    @staticmethod
+    async def _pump_stderr(mp: ManagedProcess, stream: asyncio.StreamReader) -> None:
+        """Forward the child's stderr to ours and remember its last non-empty line."""
+        out = sys.stderr.buffer
+        while line := await stream.readline():
+            with contextlib.suppress(OSError, ValueError):
+                out.write(line)
+                out.flush()
+            text = line.decode("utf-8", "replace").strip()
+            if text:
+                mp.last_line = text[:500]
 
     async def _run(self, mp: ManagedProcess) -> None:
         backoff = self._backoff_initial
@@ -225,11 +244,19 @@ class Supervisor:
                 mp.alive = False
                 mp.proc = await self._spawn(mp)
                 mp.started_at = self._clock.now()
+                mp.last_line = None
+                assert mp.proc.stderr is not None
+                pump = asyncio.create_task(self._pump_stderr(mp, mp.proc.stderr))
                 log.info("started %s (pid %d)", mp.spec.name, mp.proc.pid)
                 rc = await mp.proc.wait()
                 mp.exit_code = rc
                 mp.alive = False
                 self._kill_group(mp.proc.pid, signal.SIGKILL)  # leftovers of the group
+                with contextlib.suppress(TimeoutError):  # the pipe's last lines
+                    await asyncio.wait_for(asyncio.shield(pump), 2.0)
+                pump.cancel()
+                if rc != 0 and not mp.stopping:
+                    mp.last_error = mp.last_line
                 if self._on_exit is not None:
                     self._on_exit(mp.spec.name, rc)
                 if mp.stopping:

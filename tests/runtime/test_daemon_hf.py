@@ -8,9 +8,12 @@ import asyncio
 import json
 import subprocess
 import sys
+import time
 from collections.abc import Iterator
 from pathlib import Path
+from typing import Any
 
+import httpx
 import numpy as np
 import pytest
 
@@ -40,6 +43,36 @@ def test_a_bridge_must_match_the_vlms_stream() -> None:
     with pytest.raises(ValueError, match=r"takes 3 layers × 128 wide hidden states.*1 × 32"):
         load_bridge(None, "xattn", "embedded", 1, 32)
     assert load_bridge(None, "xattn", "embedded", 3, 128).cfg.hidden_dim == 128
+
+
+def test_a_wrong_model_path_is_shown_in_the_processes_view(tmp_path: Path) -> None:
+    """The reasoner cannot start; the daemon keeps restarting it (with backoff), is not ready,
+    and `/v1/processes` says why."""
+    d = Daemon(
+        "--set", "reasoner.backend=hf", "--set", f"reasoner.model_path={tmp_path / 'nope'}",
+        "--set", f"reasoner.bridge_checkpoint={tmp_path / 'nope'}",
+    )  # fmt: skip
+    try:
+        deadline = time.monotonic() + 60
+        view: dict[str, Any] = {}
+        while time.monotonic() < deadline:
+            try:
+                procs = {p["name"]: p for p in d.http.get("/v1/processes").json()}
+                view = procs.get("reasoner", {})
+                if view.get("last_error"):
+                    break
+            except httpx.TransportError:
+                pass
+            time.sleep(0.3)
+        assert "no transformers model at" in str(view.get("last_error")), view
+        assert view["restarts"] >= 1
+        assert d.http.get("/readyz").status_code == 503
+    finally:
+        children = d.descendants()
+        d.stop()
+        for c in children:
+            if c.is_running():
+                c.kill()
 
 
 @pytest.fixture(scope="module")

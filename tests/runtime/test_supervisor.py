@@ -57,3 +57,21 @@ def test_sigterm_ignoring_child_is_killed() -> None:
         assert pid is not None and not psutil.pid_exists(pid)
 
     asyncio.run(main())
+
+
+def test_a_failing_child_leaves_its_last_error_line() -> None:
+    fail = (
+        "-c",
+        "import sys\nprint('loading', file=sys.stderr)\nraise SystemExit('boom: bad config')",
+    )
+
+    async def main() -> None:
+        async with Supervisor(WallClock()) as sup:
+            ok = sup.start(ProcessSpec("ok", ("-c", "import sys; print('fine', file=sys.stderr)"),
+                                       restart=False))  # fmt: skip
+            bad = sup.start(ProcessSpec("bad", fail, restart=False))
+            assert await _wait(lambda: ok.exited.is_set() and bad.exited.is_set(), 10)
+            assert bad.exit_code == 1 and bad.info().last_error == "boom: bad config"
+            assert ok.exit_code == 0 and ok.info().last_error is None
+
+    asyncio.run(main())
