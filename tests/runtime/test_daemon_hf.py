@@ -59,8 +59,8 @@ def test_a_wrong_model_path_is_shown_in_the_processes_view(tmp_path: Path) -> No
             try:
                 procs = {p["name"]: p for p in d.http.get("/v1/processes").json()}
                 view = procs.get("reasoner", {})
-                if view.get("last_error"):
-                    break
+                if view.get("last_error") and view.get("restarts", 0) >= 1:
+                    break  # it failed, and was started again
             except httpx.TransportError:
                 pass
             time.sleep(0.3)
