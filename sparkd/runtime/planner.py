@@ -24,6 +24,7 @@ import logging
 import math
 import zlib
 from collections import deque
+from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
@@ -142,6 +143,24 @@ class SlotSource:
             self._buf = None
 
 
+@dataclass(frozen=True)
+class PlannerOptions:
+    """What the planner process takes from the config's `planner` section: the fields of
+    `sparkd.config.PlannerSettings` with the same names (a test keeps them in step)."""
+
+    period_s: float = 0.1
+    max_slot_age_s: float = 2.0
+    n_candidates: int = 16  # N_c
+    euler_steps: int = 5  # J
+    route: bool = True
+    recovery: bool = True
+
+    @classmethod
+    def from_config(cls, cfg: dict[str, Any]) -> PlannerOptions:
+        section = dict(cfg.get("planner", {}))
+        return cls(**{f.name: section[f.name] for f in fields(cls) if f.name in section})
+
+
 def _robot_frame(pose: np.ndarray, goal_xy: tuple[float, float]) -> np.ndarray:
     x, y, yaw = (float(v) for v in pose)
     dx, dy = goal_xy[0] - x, goal_xy[1] - y
@@ -159,14 +178,12 @@ def main(comp: Component) -> None:
 
     torch.manual_seed(0)  # a model without a shipped checkpoint is the same random one everywhere
 
-    pcfg: dict[str, Any] = dict(comp.cfg.get("planner", {}))
-    period = float(pcfg.get("period_s", 0.1))
-    max_age = float(pcfg.get("max_slot_age_s", 3.0))
-    n_cand = int(pcfg.get("n_candidates", 16))
-    steps = int(pcfg.get("steps", 5))
-    use_route = bool(pcfg.get("route", True))
-    use_recovery = use_route and bool(pcfg.get("recovery", True))
-    planner = FlowPlanner.load(pcfg.get("checkpoint"))
+    opts = PlannerOptions.from_config(comp.cfg)
+    period, max_age = opts.period_s, opts.max_slot_age_s
+    n_cand, steps = opts.n_candidates, opts.euler_steps
+    use_route = opts.route
+    use_recovery = use_route and opts.recovery
+    planner = FlowPlanner.load()
     slots = comp.closing(SlotSource(comp))
     obs_feed = ObsFeed(comp)
     # the robot's own map for the point-goal route (per episode), with the camera's field of view
