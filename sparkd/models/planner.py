@@ -58,6 +58,9 @@ class PlannerConfig:
     # added to every observation token (as the motion-aware critic has), so the flow can tell a
     # walker closing in from one walking away; see `with_motion`
     motion: bool = False
+    # PointNav: τ* is executed this many times faster along the same path (`retime`); 1 = as
+    # the flow made it. Slot (VLN) and no-goal plans are never retimed.
+    point_pace: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -211,6 +214,20 @@ class FlowPlannerNet(nn.Module):
         return tau * self.scale
 
 
+def retime(traj: np.ndarray, pace: float, waypoint_dt: float = 1.0) -> np.ndarray:
+    """(H, 3) robot-frame waypoints at times 1..H (× waypoint_dt) -> the same path at `pace` ×
+    its speed: waypoint j is the trajectory's point at pace · j (linear interpolation from the
+    robot's pose at time 0, yaw unwrapped), and its end once pace · j passes the horizon."""
+    if pace <= 0:
+        raise ValueError(f"pace must be > 0, got {pace}")
+    h = traj.shape[0]
+    knots = np.arange(h + 1, dtype=np.float64) * waypoint_dt
+    pts = np.vstack([np.zeros((1, 3)), np.asarray(traj, np.float64)])  # (H+1, 3)
+    t = np.minimum(pace * knots[1:], knots[-1])
+    cols = (pts[:, 0], pts[:, 1], np.unwrap(pts[:, 2]))
+    return np.stack([np.interp(t, knots, c) for c in cols], axis=1).astype(np.float32)
+
+
 def with_motion(net: FlowPlannerNet) -> FlowPlannerNet:
     """A copy of `net` widened to `PlannerConfig.motion`: the previous-depth channel's first-conv
     weights and the odometry projection start at zero, so it plans exactly as `net` until trained."""
@@ -247,6 +264,7 @@ class FlowPlanner:
         self.critic_rule = net.cfg.critic_rule
         self.safe_threshold = net.cfg.safe_threshold
         self.keep_fraction = net.cfg.keep_fraction
+        self.point_pace = net.cfg.point_pace  # PointNav τ* speed-up, see `retime`
 
     @classmethod
     def load(cls, path: str | None = None, critic_path: str | None = None) -> FlowPlanner:
@@ -354,4 +372,7 @@ class FlowPlanner:
         else:
             raise ValueError(f"select must be 'critic' or 'random', got {select!r}")
         c = cands.numpy().astype(np.float32)
-        return PlanResult(c[index].copy(), c, scores.numpy().astype(np.float32), index)
+        traj = c[index].copy()
+        if isinstance(goal, PointGoal) and self.point_pace != 1.0:
+            traj = retime(traj, self.point_pace)
+        return PlanResult(traj, c, scores.numpy().astype(np.float32), index)

@@ -1,0 +1,74 @@
+"""PointNav pace: τ* executed faster along the same path (`retime`, `PlannerConfig.point_pace`)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+import torch
+
+from sparkd.models.critic import CriticConfig, SafetyCritic, SafetyCriticNet
+from sparkd.models.planner import (
+    FlowPlanner,
+    FlowPlannerNet,
+    PlannerConfig,
+    PointGoal,
+    SlotGoal,
+    retime,
+)
+
+TINY = PlannerConfig(d=32, enc_channels=(8, 8, 16, 16), n_layers=1, n_heads=2)
+TINY_CRITIC = CriticConfig(d=16, enc_channels=(8, 8, 8, 16), n_layers=1, n_heads=2)
+
+
+def obs(seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    rng = np.random.default_rng(seed)
+    return rng.integers(0, 255, (64, 64, 3), dtype=np.uint8), rng.uniform(0.1, 5, (64, 64))
+
+
+def curve(h: int = 12) -> np.ndarray:
+    t = np.arange(1, h + 1, dtype=np.float64)
+    return np.stack([0.2 * t, 0.05 * t**2, 0.3 * np.sin(t)], axis=1).astype(np.float32)
+
+
+def test_pace_one_is_the_trajectory_itself() -> None:
+    tau = curve()
+    assert np.array_equal(retime(tau, 1.0), tau)
+
+
+def test_pace_two_reaches_each_point_in_half_the_time_and_then_stays() -> None:
+    tau = curve()
+    fast = retime(tau, 2.0)
+    np.testing.assert_allclose(fast[:6], tau[1::2], atol=1e-6)  # waypoint j = τ at 2j
+    np.testing.assert_allclose(fast[6:], np.repeat(tau[-1:], 6, axis=0), atol=1e-6)
+    half = retime(tau, 1.5)[0]  # τ at 1.5: halfway between waypoints 1 and 2
+    np.testing.assert_allclose(half, (tau[0] + tau[1]) / 2, atol=1e-6)
+
+
+def test_slower_pace_starts_from_the_robot() -> None:
+    tau = curve()
+    slow = retime(tau, 0.5)
+    np.testing.assert_allclose(slow[0], tau[0] / 2, atol=1e-6)  # between the pose (0) and τ_1
+    with pytest.raises(ValueError, match="pace"):
+        retime(tau, 0.0)
+
+
+def test_yaw_is_interpolated_the_short_way_round() -> None:
+    tau = np.array([[0.1, 0.0, 3.0], [0.2, 0.0, -3.0]], np.float32)  # +3 → −3 rad: 0.28 rad apart
+    mid = retime(tau, 1.5)[0]
+    assert abs(mid[2]) > 3.0  # near ±π, not through 0
+
+
+def test_the_planner_retimes_point_goals_only() -> None:
+    torch.manual_seed(0)
+    net = FlowPlannerNet(dataclasses.replace(TINY, point_pace=1.5))
+    planner = FlowPlanner(net, SafetyCritic(SafetyCriticNet(TINY_CRITIC)))
+    rgb, depth = obs()
+    point = planner.plan(rgb, depth, PointGoal(np.array([3.0, 1.0])), n_candidates=4, seed=1)
+    chosen = point.candidates[point.index]
+    np.testing.assert_allclose(point.traj, retime(chosen, 1.5), atol=1e-6)
+    assert not np.allclose(point.traj, chosen)
+    slots = SlotGoal(np.zeros((TINY.n_slots, TINY.d), np.float32))
+    lang = planner.plan(rgb, depth, slots, n_candidates=4, seed=1)
+    assert np.array_equal(lang.traj, lang.candidates[lang.index])
