@@ -265,6 +265,8 @@ class FlowPlanner:
         self.safe_threshold = net.cfg.safe_threshold
         self.keep_fraction = net.cfg.keep_fraction
         self.point_pace = net.cfg.point_pace  # PointNav τ* speed-up, see `retime`
+        if not self.point_pace > 0:
+            raise ValueError(f"point_pace must be > 0, got {self.point_pace}")
 
     @classmethod
     def load(cls, path: str | None = None, critic_path: str | None = None) -> FlowPlanner:

@@ -72,3 +72,9 @@ def test_the_planner_retimes_point_goals_only() -> None:
     slots = SlotGoal(np.zeros((TINY.n_slots, TINY.d), np.float32))
     lang = planner.plan(rgb, depth, slots, n_candidates=4, seed=1)
     assert np.array_equal(lang.traj, lang.candidates[lang.index])
+
+
+def test_a_planner_config_with_a_bad_pace_is_refused() -> None:
+    net = FlowPlannerNet(dataclasses.replace(TINY, point_pace=0.0))
+    with pytest.raises(ValueError, match="point_pace"):
+        FlowPlanner(net)
