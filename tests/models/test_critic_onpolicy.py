@@ -6,12 +6,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import torch
+from tiny_planner import TINY, TINY_CRITIC
 
-from sparkd.models.critic import CriticConfig, SafetyCritic, SafetyCriticNet
-from sparkd.models.planner import FlowPlanner, FlowPlannerNet, PlannerConfig
-
-TINY = PlannerConfig(d=32, enc_channels=(8, 8, 16, 16), n_layers=1, n_heads=2)
-TINY_CRITIC = CriticConfig(d=16, enc_channels=(8, 8, 8, 16), n_layers=1, n_heads=2)
+from sparkd.models.critic import SafetyCritic, SafetyCriticNet
+from sparkd.models.planner import FlowPlanner, FlowPlannerNet
 
 
 @pytest.mark.slow

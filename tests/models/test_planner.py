@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import torch
+from tiny_planner import TINY, TINY_CRITIC, obs
 
-from sparkd.models.critic import CriticConfig, SafetyCritic, SafetyCriticNet, safety_value
+from sparkd.models.critic import SafetyCritic, SafetyCriticNet, safety_value
 from sparkd.models.obs import goal_features, rgbd_tensor
 from sparkd.models.planner import (
     LANG,
@@ -14,18 +15,9 @@ from sparkd.models.planner import (
     POINT,
     FlowPlanner,
     FlowPlannerNet,
-    PlannerConfig,
     PointGoal,
     SlotGoal,
 )
-
-TINY = PlannerConfig(d=32, enc_channels=(8, 8, 16, 16), n_layers=1, n_heads=2)
-TINY_CRITIC = CriticConfig(d=16, enc_channels=(8, 8, 8, 16), n_layers=1, n_heads=2)
-
-
-def obs(seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
-    rng = np.random.default_rng(seed)
-    return rng.integers(0, 255, (64, 64, 3), dtype=np.uint8), rng.uniform(0.1, 5, (64, 64))
 
 
 @pytest.fixture
