@@ -95,6 +95,10 @@ def parse_args(
     return ComponentArgs(config=cfg, clock=ns.clock, dt=ns.dt, extra=ns)
 
 
+class StartupAborted(Exception):
+    """A stop signal arrived while the component was still starting (see `Component._on_signal`)."""
+
+
 class Component:
     """The shared runtime of one component process; use as a context manager."""
 
@@ -104,6 +108,10 @@ class Component:
         self.cfg = args.config
         self.stop = threading.Event()
         self._signalled = False
+        # True from the end of `__enter__` until the first `ticks()`: the component's own
+        # start-up (imports, model loading: seconds, a GPU model far longer), which a stop signal
+        # aborts at once instead of after it
+        self._starting = False
         self.counters = BusCounters()
         robot = self.cfg.get("robot", {})
         self.keys = KeySpace(
@@ -140,6 +148,7 @@ class Component:
         token = declare_alive(self.session, self.keys, self.name)
         st.callback(token.undeclare)
         log.info("%s up (clock %s, pid %d)", self.name, self.args.clock, os.getpid())
+        self._starting = True
         return self
 
     def _on_signal(self, *_: object) -> None:
@@ -151,6 +160,9 @@ class Component:
             return
         self._signalled = True
         self.stop.set()
+        if self._starting:  # still loading: unwind it now; `__exit__` closes what is open
+            self._starting = False
+            raise StartupAborted
 
     def __exit__(self, *exc: object) -> None:
         self.stop.set()
@@ -193,8 +205,9 @@ class Component:
 
         Wall clock: every `period_s`. Sim clock: every lockstep tick (the caller decides whether
         work is due); the tick is acked when the caller asks for the next one, so the work of a
-        tick always happens before its ack.
+        tick always happens before its ack. The first call ends the start-up (see `_on_signal`).
         """
+        self._starting = False
         if self.sim is None:
             t = self.clock.now()
             while not self.stop.is_set():
@@ -231,6 +244,9 @@ def run_component(
         format=f"%(asctime)s %(levelname)s {name}[%(process)d] %(name)s: %(message)s",
     )
     args = parse_args(name, argv, add_args)
-    with Component(name, args) as comp:
-        main(comp)
+    try:
+        with Component(name, args) as comp:
+            main(comp)
+    except StartupAborted:
+        log.info("%s stopped while starting", name)
     return 0

@@ -76,10 +76,14 @@ def test_learned_methods_through_components(tmp_path: Path) -> None:
         k: v for k, v in summary.items() if k != "date"
     }
 
-    # PointNav: the flow planner with the point goal, no VLM, in both modes.
+
+def test_s1_and_its_ablations_through_components(tmp_path: Path) -> None:
+    """PointNav: the flow planner with the point goal, no VLM, in both modes (its own test, on two
+    workers: six planner-bound runs took 228 s on one worker of the 2026-12-18 host, most of one
+    test's time-out)."""
     pn = tmp_path / "pn"
     _bench(pn, "--task", "pointnav", "--methods", "s1,s1_random,s1_direct",
-           "--modes", "idealized,realistic")  # fmt: skip
+           "--modes", "idealized,realistic", "--workers", "2")  # fmt: skip
     pn_rows = _check_rows(
         pn,
         {
