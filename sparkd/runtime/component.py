@@ -165,6 +165,7 @@ class Component:
             raise StartupAborted
 
     def __exit__(self, *exc: object) -> None:
+        self._starting = False  # a signal during clean-up must not abort the clean-up
         self.stop.set()
         self._stack.close()
 
