@@ -76,6 +76,11 @@ class EgoMap:
         self._since_route = 0
         self.replans = 0
         self.unreachable = 0  # route searches that found no way (the direct goal is used)
+        # the last frame's person-high columns: image column index and the world x, y of the
+        # surface point the column's ray hit (what `sparkd.models.walkers` tracks)
+        self.people_cols = np.zeros(0, np.int64)
+        self.people_xy = np.zeros((0, 2))
+        self.column_depth = np.zeros(0)  # (W,) the nearest obstacle's depth per column (inf: none)
 
     def reset(self, start_xy: np.ndarray, goal_xy: np.ndarray) -> None:
         c = self.cfg
@@ -109,6 +114,18 @@ class EgoMap:
         """(N, 2) world x, y of the cells where `mask` (H, W) is True."""
         ys, xs = np.nonzero(mask)
         return self._origin + (np.stack([xs, ys], 1) + 0.5) * self.cfg.resolution
+
+    def wall_distance(self, xy: np.ndarray) -> np.ndarray:
+        """(N,) m from world points xy (N, 2) to the nearest kept-layer cell (walls, furniture);
+        inf without any, and for points off the map."""
+        kept = self.kept
+        out = np.full(len(xy), np.inf)
+        if not kept.any():
+            return out
+        dist = ndimage.distance_transform_edt(~kept) * self.cfg.resolution
+        r, col, ok = self._cells(np.asarray(xy, np.float64))
+        out[ok] = dist[r[ok], col[ok]]
+        return out
 
     def _cells(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         c = np.floor((xy - self._origin) / self.cfg.resolution).astype(np.int64)
@@ -165,6 +182,9 @@ class EgoMap:
         self._add(np.stack([ex[wall].ravel(), ey[wall].ravel()], 1), c.hit, self._kept)
         low = hit & ~wall
         self._add(np.stack([ex[low].ravel(), ey[low].ravel()], 1), c.hit, self._fading)
+        self.people_cols = np.nonzero(low)[0]
+        self.people_xy = np.stack([ex[low, 0], ey[low, 0]], 1)
+        self.column_depth = near
         self._since_route += 1
 
     def _add(self, xy: np.ndarray, value: float, grid: np.ndarray) -> None:

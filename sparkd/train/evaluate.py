@@ -17,9 +17,10 @@ import numpy as np
 
 from sparkd.models.bridge import LatentBridge
 from sparkd.models.egomap import EgoMap, EgoMapConfig
-from sparkd.models.planner import FlowPlanner, PlanResult, PointGoal, SlotGoal
+from sparkd.models.planner import FlowPlanner, PlanResult, PointGoal, SlotGoal, retime
 from sparkd.models.recovery import RecoveryConfig, StallRecovery
 from sparkd.models.vlm import VlmReasoner
+from sparkd.models.walkers import WalkerWatch, WatchConfig
 
 PLAN_EVERY = 2  # ticks (0.1 s)
 STOP_RADIUS = 0.6  # s1 stops this close to its point goal
@@ -69,9 +70,11 @@ def run_pointnav(
     on_plan: Callable[[Any, Any, PlanResult, int], np.ndarray | None] | None = None,
     world_settings: Any = None,
     recovery: RecoveryConfig | None = None,
+    walkers: WatchConfig | None = None,
 ) -> EpisodeResult:
     """`route`: steer the planner through waypoints on the robot's own map (`EgoMap`);
-    `recovery` (with `route`): follow that route for a while when the robot stalls.
+    `recovery` (with `route`): follow that route for a while when the robot stalls;
+    `walkers` (with `route`): keep τ* clear of tracked walkers closing in (`WalkerWatch`).
 
     `on_plan(world, obs, result, tick)`, called after every plan (diagnostics and data
     collection): may record what it likes, return the (H, 3) trajectory to execute instead of τ*,
@@ -88,6 +91,7 @@ def run_pointnav(
     if egomap is not None:
         egomap.reset(world.pose[:2], world.goal)
     stall = StallRecovery(recovery) if recovery is not None and egomap is not None else None
+    watch = WalkerWatch(walkers) if walkers is not None and egomap is not None else None
     tick = 0
     traj = None
     while not world.done:
@@ -116,6 +120,13 @@ def run_pointnav(
                     ego=ego,
                 )
                 traj = res.traj
+                if watch is not None and egomap is not None:
+                    watch.update(egomap, world.pose[:2], world.time)
+                    pace = planner.point_pace
+                    cands = np.stack([retime(c, pace) for c in res.candidates])
+                    pick = watch.choose(traj, cands, res.scores, world.pose, world.time, g, egomap)
+                    if pick is not None:
+                        traj = pick
                 if stall is not None and egomap is not None:
                     rescue = stall.step(world.time, world.pose, egomap)
                     if rescue is not None:
