@@ -80,10 +80,11 @@ def test_learned_methods_through_components(tmp_path: Path) -> None:
 def test_s1_and_its_ablations_through_components(tmp_path: Path) -> None:
     """PointNav: the flow planner with the point goal, no VLM, in both modes (its own test, on two
     workers: six planner-bound runs took 228 s on one worker of the 2026-12-18 host, most of one
-    test's time-out)."""
+    test's time-out). Test episode 200001: `s1` reaches its goal in ≈ 21 s of sim time, about
+    half of 200000's."""
     pn = tmp_path / "pn"
     _bench(pn, "--task", "pointnav", "--methods", "s1,s1_random,s1_direct",
-           "--modes", "idealized,realistic", "--workers", "2")  # fmt: skip
+           "--modes", "idealized,realistic", "--workers", "2", "--seed-offset", "1")  # fmt: skip
     pn_rows = _check_rows(
         pn,
         {
