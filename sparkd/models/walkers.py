@@ -15,6 +15,12 @@ for `keep_s` after it leaves the 90° camera, which is where most contacts come 
 waypoints are 0.25 s apart): when τ* passes within `danger_m` of a moving track, the candidate
 with the most clearance among those the critic does not veto replaces it, if it gains at least
 `gain_m`. No privileged input: the poses, the depth and the candidates are the robot's own.
+
+**Not used by the shipped `s1`** (neither the daemon's planner nor the benchmark): on val it made
+things clearly worse (SR −16.9 [−28.8, −5.1], contacts +11.9 [3.4, 22.0] points over 59
+episodes; docs/models.md, "Session of 2026-12-18 06:07 UTC"): the escapes lead the robot into
+people its 90° camera does not see. It stays for that experiment's recipe
+(`run_pointnav(..., walkers=WatchConfig())`) and as a tracker for later work.
 """
 
 from __future__ import annotations
