@@ -12,9 +12,12 @@ the least-squares slope of its positions over the last `history_s`. A track keep
 for `keep_s` after it leaves the 90° camera, which is where most contacts come from.
 
 `choose` then checks τ* against the predicted walkers over `horizon_s` (the candidates'
-waypoints are 0.25 s apart): when τ* passes within `danger_m` of a moving track, the candidate
-with the most clearance among those the critic does not veto replaces it, if it gains at least
-`gain_m`. No privileged input: the poses, the depth and the candidates are the robot's own.
+waypoints are 0.25 s apart): when τ* passes within `danger_m` of a moving track, the options are
+the candidates the critic does not veto and `escapes` (standing, and straight lines in a fan of
+headings, the turn in place modelled, none through a seen wall): of those that keep `danger_m`,
+the one that gets furthest towards the goal replaces τ*; when none does, the clearest one, if
+it gains `gain_m`. No privileged input: the poses, the depth and the candidates are the
+robot's own.
 
 **Not used by the shipped `s1`** (neither the daemon's planner nor the benchmark): on val it made
 things clearly worse (SR −16.9 [−28.8, −5.1], contacts +11.9 [3.4, 22.0] points over 59
@@ -84,8 +87,9 @@ class WalkerWatch:
 
     def blobs(self, egomap: EgoMap, eye: np.ndarray) -> list[np.ndarray]:
         """Walker centres (world) of the person-high columns of `egomap`'s last frame, seen from
-        `eye` (x, y). A blob cut by the image's edge or partly hidden behind something nearer is
-        left out: its centre would move as the view changes, a walker that is not there."""
+        `eye` (x, y). A blob partly hidden behind something nearer (and, with `skip_edge`, one
+        cut by the image's edge) is left out: its centre would move as the view changes, a
+        walker that is not there."""
         c = self.cfg
         cols, xy, near = egomap.people_cols, egomap.people_xy, egomap.column_depth
         out: list[np.ndarray] = []
