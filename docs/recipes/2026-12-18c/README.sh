@@ -13,3 +13,8 @@ python docs/recipes/2026-12-18c/walkers_eval.py 60..120 /work/data_cp/wv_60.json
 # paired bootstrap against the shipped s1 on the same episodes
 python docs/recipes/2026-12-18/paired.py docs/results/f3_val/val_s1_2026-12-18b_contacts.json \
   docs/results/f3_val/val_s1_2026-12-18c_walkers_partial.json
+
+# the shipped s1 on val seeds 5000..5119, which no session used for a choice (how optimistic the
+# much-used val 0..119 has become); merged into docs/results/f3_val/val_s1_2026-12-18c_fresh5000.json
+python docs/recipes/2026-12-18b/contacts.py 60 5000 /work/data_cp/fresh_0.json
+python docs/recipes/2026-12-18b/contacts.py 60 5060 /work/data_cp/fresh_60.json
