@@ -26,7 +26,12 @@ class MLP(nn.Module):
 
 
 class Attention(nn.Module):
-    """Multi-head attention; keys/values from `ctx` (cross) or from `x` itself (self)."""
+    """Multi-head attention; keys/values from `ctx` (cross) or from `x` itself (self).
+
+    A context shared by the whole batch (batch-1 keys, no mask: the planner's N_c candidates,
+    the critic's) is attended by all B·N queries in one call instead of being expanded to B
+    copies; the arithmetic per query row is the same (tests compare it with the expanded path).
+    """
 
     def __init__(self, d: int, n_heads: int, d_ctx: int | None = None) -> None:
         super().__init__()
@@ -55,7 +60,13 @@ class Attention(nn.Module):
         b, n, c = x.shape
         q = self._heads(self.q(x))  # (B, nh, N, hd)
         k, v = kv if kv is not None else self.project_kv(x if ctx is None else ctx)
-        if k.shape[0] != b:  # a shared context (batch 1) broadcast over candidates
+        if k.shape[0] == 1 and b > 1 and key_padding_mask is None:
+            # a context shared by the batch: all B·N queries attend to the one copy at once
+            q = q.transpose(0, 1).reshape(1, self.n_heads, b * n, c // self.n_heads)
+            y = F.scaled_dot_product_attention(q, k, v)  # (1, nh, B·N, hd)
+            y = y.view(self.n_heads, b, n, c // self.n_heads).permute(1, 2, 0, 3)
+            return self.proj(y.reshape(b, n, c))
+        if k.shape[0] != b:  # a shared context (batch 1) broadcast over a masked batch
             k, v = k.expand(b, -1, -1, -1), v.expand(b, -1, -1, -1)
         mask = None
         if key_padding_mask is not None:

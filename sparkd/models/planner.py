@@ -156,14 +156,20 @@ class FlowPlannerNet(nn.Module):
         return [blk.xattn.project_kv(ctx) for blk in self.blocks]
 
     # --- vector field v_ψ ------------------------------------------------------------------
+    def time_embedding(self, s: torch.Tensor) -> torch.Tensor:
+        """Flow time (B,) -> its embedding (B, d)."""
+        return self.time_mlp(sinusoidal(s, self.cfg.d))  # type: ignore[no-any-return]
+
     def velocity(
         self,
         tau: torch.Tensor,  # (B, H, 3) normalised
         s: torch.Tensor,  # (B,) flow time in [0, 1]
         ctx_kv: list[tuple[torch.Tensor, torch.Tensor]],
         ctx_mask: torch.Tensor | None = None,  # (B, T_ctx) True = ignore
+        temb: torch.Tensor | None = None,  # (B or 1, d) `time_embedding(s)`, if computed already
     ) -> torch.Tensor:
-        temb = self.time_mlp(sinusoidal(s, self.cfg.d))  # (B, d)
+        if temb is None:
+            temb = self.time_embedding(s)  # (B, d)
         x = self.traj_in(tau) + self.pos + temb[:, None]  # (B, H, d)
         for blk, kv in zip(self.blocks, ctx_kv, strict=True):
             x = x + blk.attn(blk.ln1(x))
@@ -208,9 +214,10 @@ class FlowPlannerNet(nn.Module):
         noise_scale < 1 starts the Euler integration from a narrower prior (lower temperature:
         fewer, more likely modes)."""
         tau = noise_scale * torch.randn(n, self.cfg.horizon, 3, generator=generator)
+        s = torch.arange(steps, dtype=torch.float32) / steps  # (J,) the Euler steps' flow times
+        temb = self.time_embedding(s)  # (J, d): the same for every candidate, computed once
         for j in range(steps):
-            s = torch.full((n,), j / steps)
-            tau = tau + self.velocity(tau, s, ctx_kv) / steps
+            tau = tau + self.velocity(tau, s[j : j + 1], ctx_kv, temb=temb[j : j + 1]) / steps
         return tau * self.scale
 
 
