@@ -1,0 +1,28 @@
+# Session of 2026-12-18 08:22 UTC: the exact commands (one torch thread). VAL split only; code 6dd2466.
+# Both runs are paired with the shipped s1 on the same fresh val seeds 5000..5119
+# (docs/results/f3_val/val_s1_2026-12-18c_fresh5000.json, the previous session's run; no choice had
+# been made on these seeds before this session).
+
+# 1. sampling temperature 0.7 (FlowPlanner.noise_scale; shipped 1.0)
+python docs/recipes/2026-12-18d/temperature.py 60 5000 /work/data_cp/t18d/t07_5000.json 0.7
+python docs/recipes/2026-12-18d/temperature.py 60 5060 /work/data_cp/t18d/t07_5060.json 0.7
+python docs/recipes/2026-12-18d/merge.py docs/results/f3_val/val_s1_2026-12-18d_temp07_fresh5000.json \
+  "..." /work/data_cp/t18d/t07_5000.json /work/data_cp/t18d/t07_5060.json
+
+# 2. pace 1.0 instead of 1.3 when the frame shows a person-high obstacle nearer than 2.5 m
+python docs/recipes/2026-12-18d/people_pace.py 60 5000 /work/data_cp/t18d/pp25_5000.json 2.5
+python docs/recipes/2026-12-18d/people_pace.py 60 5060 /work/data_cp/t18d/pp25_5060.json 2.5
+python docs/recipes/2026-12-18d/merge.py docs/results/f3_val/val_s1_2026-12-18d_peoplepace25_fresh5000.json \
+  "..." /work/data_cp/t18d/pp25_5000.json /work/data_cp/t18d/pp25_5060.json
+
+# paired bootstrap against the shipped s1 on the same 120 episodes
+python docs/recipes/2026-12-18/paired.py docs/results/f3_val/val_s1_2026-12-18c_fresh5000.json \
+  docs/results/f3_val/val_s1_2026-12-18d_temp07_fresh5000.json
+python docs/recipes/2026-12-18/paired.py docs/results/f3_val/val_s1_2026-12-18c_fresh5000.json \
+  docs/results/f3_val/val_s1_2026-12-18d_peoplepace25_fresh5000.json
+
+# 3. the planner speed A/B (old code in a worktree), then the absolute figures
+git worktree add /tmp/old 78d1c5c
+python docs/recipes/2026-12-18d/ab_attention.py /tmp/old 40
+python benchmarks/models.py --repeats 100 --json runs/perf/models_2026-12-18d.json
+python benchmarks/bench_speed.py --episodes 2 --json runs/perf/bench_speed_2026-12-18d.json
