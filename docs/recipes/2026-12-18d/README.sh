@@ -26,3 +26,8 @@ git worktree add /tmp/old 78d1c5c
 python docs/recipes/2026-12-18d/ab_attention.py /tmp/old 40
 python benchmarks/models.py --repeats 100 --json runs/perf/models_2026-12-18d.json
 python benchmarks/bench_speed.py --episodes 2 --json runs/perf/bench_speed_2026-12-18d.json
+
+# 4. the teacher with a wider predicted-collision margin (default 0.05 m), same fresh seeds;
+#    both files merged into docs/results/f3_val/val_expert_margin_2026-12-18d_fresh5000.json
+python docs/recipes/2026-12-18d/expert_margin.py 120 5000 /work/data_cp/t18d/expert_m0.05.json 0.05
+python docs/recipes/2026-12-18d/expert_margin.py 120 5000 /work/data_cp/t18d/expert_m0.25.json 0.25
