@@ -31,3 +31,10 @@ python benchmarks/bench_speed.py --episodes 2 --json runs/perf/bench_speed_2026-
 #    both files merged into docs/results/f3_val/val_expert_margin_2026-12-18d_fresh5000.json
 python docs/recipes/2026-12-18d/expert_margin.py 120 5000 /work/data_cp/t18d/expert_m0.05.json 0.05
 python docs/recipes/2026-12-18d/expert_margin.py 120 5000 /work/data_cp/t18d/expert_m0.25.json 0.25
+
+# 5. VLN stream, shipped stop rule vs a privileged "perfect stop" oracle, fresh val 5000..5059
+#    (the oracle ran as two processes, 5000.. and 5030..; rows merged from their logs into
+#    docs/results/f3_val/val_vln_stop_oracle_2026-12-18d_fresh5000.json)
+python docs/recipes/2026-12-18d/vln_depth_stop.py action 60 5000 /work/data_cp/t18d/vln_action.json
+python docs/recipes/2026-12-18d/vln_depth_stop.py oracle 60 5000 /work/data_cp/t18d/vln_oracle.json
+python docs/recipes/2026-12-18d/vln_depth_stop.py oracle 30 5030 /work/data_cp/t18d/vln_oracle_b.json
