@@ -1,10 +1,12 @@
 # Session of 2026-12-18 10:51 UTC: the exact commands (one torch thread). VAL split only; code 0f6289b.
-# Fresh val seeds: 6000..6019 for the look at the VLM's answers (and for designing the explorer),
+# Fresh val seeds: 6200..6399 for the first answers, 6000..6019 for the look at the VLM's answers (and for designing the explorer),
 # 6100..6139 for the paired comparison (no choice was made on them before).
 
 # 1. what the VLM says during whole VLN episodes, beside the privileged labels it was trained on
 python docs/recipes/2026-12-18e/vln_labels.py 20 6000 docs/results/f3_val/val_vln_labels_2026-12-18e_fresh6000.json
 python docs/recipes/2026-12-18e/visibility.py docs/results/f3_val/val_vln_labels_2026-12-18e_fresh6000.json
+# the VLM's first "head ..." vs the instruction's stated direction and vs its label (printed only)
+python docs/recipes/2026-12-18e/stated_direction.py 200 6200
 
 # 2. stream vs stream + frontier search on the robot's own map, and both with a privileged stop,
 #    40 paired episodes; each mode ran as two processes of 20, then merged. (`stream` and
