@@ -35,6 +35,10 @@ class ExecutorError(RuntimeError):
     """The executor could not be started (unknown name, ray missing, bad cluster address)."""
 
 
+class WorkerDied(ExecutorError):
+    """A local worker process died while it ran a job; the jobs not yet finished are lost."""
+
+
 def map_jobs(
     fn: Callable[[J], R],
     jobs: Iterable[J],
@@ -94,13 +98,52 @@ def pool_scope() -> Iterator[None]:
     finally:
         pools, _SCOPED_POOLS = _SCOPED_POOLS, None
         for pool in pools.values():
-            pool.terminate()
-            pool.join()
+            _close_pool(pool)
 
 
 def _new_pool(workers: int) -> Any:
+    from concurrent.futures import ProcessPoolExecutor
+
     # spawn, not fork: workers start clean (no inherited zenoh sessions, threads or torch state).
-    return mp.get_context("spawn").Pool(workers, _die_with_parent, (os.getpid(),))
+    # An executor, not `multiprocessing.Pool`: when a worker dies (killed, out of memory, a crash
+    # in native code), a Pool silently replaces it and waits forever for the lost job; the
+    # executor fails every pending job with BrokenProcessPool, which `_run_on` turns into an error.
+    return ProcessPoolExecutor(
+        workers,
+        mp_context=mp.get_context("spawn"),
+        initializer=_die_with_parent,
+        initargs=(os.getpid(),),
+    )
+
+
+def _close_pool(pool: Any) -> None:
+    """Stop a pool now: cancel what has not started, terminate its workers (a running episode
+    is abandoned, as `Pool.terminate` did) and reap them."""
+    procs = list((getattr(pool, "_processes", None) or {}).values())  # no public API before 3.14
+    pool.shutdown(wait=False, cancel_futures=True)
+    for proc in procs:
+        proc.terminate()
+    for proc in procs:
+        proc.join(10.0)
+
+
+def _run_on(pool: Any, fn: Callable[[J], R], jobs: list[J]) -> Iterator[R]:
+    from concurrent.futures import as_completed
+    from concurrent.futures.process import BrokenProcessPool
+
+    futures = [pool.submit(fn, job) for job in jobs]
+    try:
+        for fut in as_completed(futures):
+            yield fut.result()
+    except BrokenProcessPool as exc:
+        raise WorkerDied(
+            f"a worker process died while running a job ({len(jobs)} submitted): killed, out of "
+            "memory or crashed. Results yielded before this are kept (`sparkd bench` has written "
+            "them to results.jsonl, and a rerun with the same --out resumes after them)."
+        ) from exc
+    finally:
+        for fut in futures:
+            fut.cancel()
 
 
 def _map_local(fn: Callable[[J], R], jobs: list[J], workers: int) -> Iterator[R]:
@@ -111,10 +154,17 @@ def _map_local(fn: Callable[[J], R], jobs: list[J], workers: int) -> Iterator[R]
     if _SCOPED_POOLS is not None:
         if workers not in _SCOPED_POOLS:
             _SCOPED_POOLS[workers] = _new_pool(workers)
-        yield from _SCOPED_POOLS[workers].imap_unordered(fn, jobs)
+        try:
+            yield from _run_on(_SCOPED_POOLS[workers], fn, jobs)
+        except WorkerDied:
+            _close_pool(_SCOPED_POOLS.pop(workers))  # broken: a later call starts a fresh one
+            raise
         return
-    with _new_pool(min(workers, len(jobs))) as pool:
-        yield from pool.imap_unordered(fn, jobs)
+    pool = _new_pool(min(workers, len(jobs)))
+    try:
+        yield from _run_on(pool, fn, jobs)
+    finally:
+        _close_pool(pool)
 
 
 def _import_ray() -> Any:

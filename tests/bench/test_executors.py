@@ -8,7 +8,7 @@ from typing import Any
 
 import pytest
 
-from sparkd.bench.executors import ExecutorError, map_jobs, pool_scope
+from sparkd.bench.executors import ExecutorError, WorkerDied, map_jobs, pool_scope
 
 HAS_RAY = importlib.util.find_spec("ray") is not None
 
@@ -61,6 +61,44 @@ def test_pool_scope_reuses_one_pool_across_calls() -> None:
             os.kill(pid, 0)
     outside = dict(map_jobs(worker_pid, range(4), workers=2))
     assert not set(outside.values()) & pids  # a fresh pool outside any scope
+
+
+def exit_on_three(job: int) -> int:
+    import os
+    import time
+
+    if job == 3:
+        os._exit(7)  # as a worker killed by the OOM killer or a native crash: no exception
+    time.sleep(0.05)
+    return job
+
+
+def test_a_dead_worker_is_an_error_not_a_hang() -> None:
+    """A worker that dies mid-job fails the map (multiprocessing.Pool would wait forever for the
+    lost job); inside a scope the broken pool is dropped and the next call gets a working one."""
+    import threading
+
+    outcome: dict[str, Any] = {}
+
+    def consume() -> None:
+        with pool_scope():
+            got: list[int] = []
+            try:
+                for r in map_jobs(exit_on_three, range(8), workers=2):
+                    got.append(r)
+            except WorkerDied as exc:
+                outcome["error"] = exc
+            outcome["got"] = got
+            outcome["after"] = sorted(map_jobs(exit_on_three, [0, 1, 2], workers=2))
+
+    t = threading.Thread(target=consume, daemon=True)
+    t.start()
+    t.join(120.0)
+    assert not t.is_alive(), "map_jobs hung on a dead worker"
+    assert isinstance(outcome.get("error"), WorkerDied)
+    assert isinstance(outcome["error"], ExecutorError)  # the CLI reports it as a clear error
+    assert 3 not in outcome["got"] and len(outcome["got"]) < 8
+    assert outcome["after"] == [0, 1, 2]
 
 
 def test_bad_arguments_are_explained() -> None:
