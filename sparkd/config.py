@@ -125,6 +125,18 @@ class PlannerSettings(Section):
     max_slot_age_s: float = Field(default=2.0, gt=0)
     route: bool = True  # point goals: plan along a route on the robot's own map (EgoMap)
     recovery: bool = True  # with route: follow the route for a while when the robot stalls
+    # the shipped planner to run: "default", or "fast" (a vector field of width 64 distilled
+    # from it, `sparkd train distill`); `checkpoint` (a folder) takes precedence
+    variant: Literal["default", "fast"] = "default"
+    checkpoint: Path | None = None  # a planner checkpoint folder; None = the shipped `variant`
+    critic_checkpoint: Path | None = None  # a safety critic checkpoint folder; None = shipped
+
+    @field_validator("checkpoint", "critic_checkpoint")
+    @classmethod
+    def _checkpoint(cls, value: Path | None) -> Path | None:
+        if value is not None and not (Path(value) / "model.safetensors").is_file():
+            raise ValueError(f"{value} is not a checkpoint folder (no model.safetensors in it)")
+        return value
 
 
 class ReasonerSettings(Section):

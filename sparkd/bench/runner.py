@@ -295,11 +295,15 @@ def run_bench(
     out.mkdir(parents=True, exist_ok=True)
     results = out / "results.jsonl"
     seeds = _seeds(settings)
-    done = {
-        (r["seed"], r["method"], r["mode"])
-        for r in read_results(results)
-        if r.get("task") == settings.task
-    }
+    planner = planner_in_use()
+    earlier = [r for r in read_results(results) if r.get("task") == settings.task]
+    other = {str(r.get("planner", "default")) for r in earlier} - {planner}
+    if other:
+        raise ValueError(
+            f"{results} holds {settings.task} runs made with planner {sorted(other)}, and this "
+            f"run's planner is {planner!r}: resuming would mix them; use another --out"
+        )
+    done = {(r["seed"], r["method"], r["mode"]) for r in earlier}
     # One job per (seed, method, mode), seed-major: workers balance on single runs (a learned VLN
     # run takes 100× an oracle's), and an interrupted run has finished whole seeds first.
     jobs = [
@@ -314,6 +318,7 @@ def run_bench(
         with results.open("a", encoding="utf-8") as f, _progress(total, progress) as bar:
             for rows in map_jobs(_job, jobs, workers=settings.workers, executor=settings.executor):
                 for row in rows:
+                    row["planner"] = planner
                     f.write(json.dumps(row) + "\n")
                     bar.update(1)
                     if on_row is not None:
@@ -327,6 +332,15 @@ def run_bench(
     summary.update(suite=suite, date=date)
     (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n", encoding="utf-8")
     return summary
+
+
+def planner_in_use() -> str:
+    """The planner the learned methods' planner process loads, from the resolved config (file
+    and `SPARKD_PLANNER__*` variables): "default", "fast" or "checkpoint:PATH"."""
+    from sparkd.config import resolve_config
+
+    p = resolve_config().planner
+    return f"checkpoint:{p.checkpoint}" if p.checkpoint is not None else p.variant
 
 
 class _NoBar:

@@ -1,4 +1,4 @@
-"""`sparkd train {data,planner,critic,vlm,bridge,all}`: reproduce the shipped checkpoints.
+"""`sparkd train {data,planner,critic,vlm,bridge,distill,all}`: reproduce the shipped checkpoints.
 
 Data comes only from the train split (`data`); checkpoints are written to `--out` (default: the
 shipped `sparkd/assets/`), with resumable training state next to them (`--resume`).
@@ -15,13 +15,14 @@ from typing import Any
 
 log = logging.getLogger("sparkd.train")
 
-STAGES = ("data", "planner", "critic", "vlm", "bridge", "all")
+STAGES = ("data", "planner", "critic", "vlm", "bridge", "distill", "all")
 DEFAULT_STEPS = {
     "planner": 600,
     "critic": 1200,
     "vlm": 2000,
     "bridge": 1200,
     "bridge_meanpool": 600,
+    "distill": 3000,
 }
 DEFAULT_EPISODES = {"pointnav": 150, "vln": 250}
 
@@ -49,6 +50,12 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     )
     p.add_argument("--hf-device", default="cpu", help="torch device of the --hf model")
     p.add_argument("--hf-tokens", type=int, default=24, help="answer tokens per sample (--hf)")
+    p.add_argument(
+        "--width",
+        type=int,
+        default=64,
+        help="distill stage: the fast planner's vector-field width (the teacher's is 128)",
+    )
     p.set_defaults(func=run)
 
 
@@ -90,7 +97,8 @@ def run(args: argparse.Namespace) -> int:
         )
     root = Path(args.out) if args.out else ASSETS
     ddir = Path(args.data_dir)
-    stages = ["data", "planner", "critic", "vlm", "bridge"] if args.stage == "all" else [args.stage]
+    every = ["data", "planner", "critic", "vlm", "bridge", "distill"]
+    stages = every if args.stage == "all" else [args.stage]
     report: dict[str, Any] = {}
     t0 = time.monotonic()
     for stage in stages:
@@ -214,7 +222,56 @@ def _run_stage(stage: str, args: argparse.Namespace, root: Path, ddir: Path) -> 
             data_meta=files,
         )
         return out
+    if stage == "distill":
+        return _distill(args, root, ddir, files, pn_path, vln_path)
     raise ValueError(f"unknown stage {stage!r}")
+
+
+def _distill(
+    args: argparse.Namespace,
+    root: Path,
+    ddir: Path,
+    files: dict[str, Any],
+    pn_path: Path,
+    vln_path: Path,
+) -> dict[str, Any]:
+    """The fast planner (`planner_fast`): a `--width`-wide vector field distilled from the
+    planner under `root` on the PointNav and VLN training data, with the slots of both bridges
+    (`sparkd.train.distill`)."""
+    from sparkd.models.bridge import LatentBridge
+    from sparkd.models.planner import FlowPlanner
+    from sparkd.models.vlm import VlmReasoner
+    from sparkd.train.bridge import vlm_hidden
+    from sparkd.train.data import load
+    from sparkd.train.distill import distill_planner
+
+    for path in (pn_path, vln_path):
+        if not path.exists():
+            raise SystemExit(f"no training data at {path}: run `sparkd train data` first")
+    vln = load(vln_path)
+    vln = {k: v for k, v in vln.items() if len(v) == len(vln["episode"])}
+    reasoner = VlmReasoner.load(str(root / "vlm"))
+    _, hidden, lengths = vlm_hidden(reasoner, vln, progress=True)
+    bridges = [
+        LatentBridge.load(str(root / LatentBridge.asset_name(kind)), kind=kind).net
+        for kind in ("xattn", "meanpool")
+    ]
+    return distill_planner(
+        FlowPlanner.load(str(root / "planner")).net,
+        load(pn_path),
+        root / "planner_fast",
+        width=args.width,
+        vln=vln,
+        hidden=hidden,
+        lengths=lengths,
+        bridges=bridges,
+        steps=_steps(args, "distill"),
+        seed=args.seed,
+        resume=args.resume,
+        state_dir=ddir / "state",
+        progress=True,
+        data_meta=files,
+    )
 
 
 def _hf_bridges(

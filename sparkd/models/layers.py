@@ -76,14 +76,17 @@ class Attention(nn.Module):
 
 
 class Block(nn.Module):
-    """Pre-LN block: self-attention, optional cross-attention to a context, MLP."""
+    """Pre-LN block: self-attention, optional cross-attention to a context (width `d_ctx`, default
+    `d`), MLP."""
 
-    def __init__(self, d: int, n_heads: int, mlp_ratio: float, cross: bool) -> None:
+    def __init__(
+        self, d: int, n_heads: int, mlp_ratio: float, cross: bool, d_ctx: int | None = None
+    ) -> None:
         super().__init__()
         self.ln1 = nn.LayerNorm(d)
         self.attn = Attention(d, n_heads)
         self.ln_x = nn.LayerNorm(d) if cross else None
-        self.xattn = Attention(d, n_heads) if cross else None
+        self.xattn = Attention(d, n_heads, d_ctx) if cross else None
         self.ln2 = nn.LayerNorm(d)
         self.mlp = MLP(d, mlp_ratio)
 

@@ -31,6 +31,7 @@ from sparkd.models.layers import Block, sinusoidal
 from sparkd.models.obs import ObsEncoder, depth_channel, goal_features, rgbd_tensor
 
 NONE, POINT, LANG = 0, 1, 2  # goal modalities m
+VARIANTS = {"default": "planner", "fast": "planner_fast"}  # shipped planners: asset folders
 
 # (previous depth (B, 1, S, S) in [0, 1], ego-motion (B, 3) robot-frame dx, dy (m), dyaw (rad))
 Motion = tuple[torch.Tensor, torch.Tensor]
@@ -61,6 +62,10 @@ class PlannerConfig:
     # PointNav: τ* is executed this many times faster along the same path (`retime`); 1 = as
     # the flow made it. Slot (VLN) and no-goal plans are never retimed.
     point_pace: float = 1.0
+    # the vector field's own width (None = d): a narrower field cross-attends to the same
+    # d-wide context c_t (observation tokens, slots) through its key/value projections, so the
+    # encoder, the goal tokens and the bridge are shared with a d-wide planner (see `distill`)
+    vf_width: int | None = None
 
 
 @dataclass(frozen=True)
@@ -97,14 +102,15 @@ class FlowPlannerNet(nn.Module):
         self.w_g = nn.Linear(cfg.goal_dim, d)  # point goal projection W_g
         self.modality = nn.Embedding(3, d)
         self.ln_ctx = nn.LayerNorm(d)
-        self.traj_in = nn.Linear(3, d)
-        self.pos = nn.Parameter(torch.zeros(1, cfg.horizon, d))
-        self.time_mlp = nn.Sequential(nn.Linear(d, d), nn.GELU(), nn.Linear(d, d))
+        w = cfg.vf_width or d  # the vector field's width
+        self.traj_in = nn.Linear(3, w)
+        self.pos = nn.Parameter(torch.zeros(1, cfg.horizon, w))
+        self.time_mlp = nn.Sequential(nn.Linear(w, w), nn.GELU(), nn.Linear(w, w))
         self.blocks = nn.ModuleList(
-            Block(d, cfg.n_heads, cfg.mlp_ratio, cross=True) for _ in range(cfg.n_layers)
+            Block(w, cfg.n_heads, cfg.mlp_ratio, cross=True, d_ctx=d) for _ in range(cfg.n_layers)
         )
-        self.ln_f = nn.LayerNorm(d)
-        self.traj_out = nn.Linear(d, 3)
+        self.ln_f = nn.LayerNorm(w)
+        self.traj_out = nn.Linear(w, 3)
         nn.init.normal_(self.pos, std=0.02)
         nn.init.normal_(self.none_token, std=0.02)
         nn.init.zeros_(self.traj_out.weight)
@@ -158,7 +164,7 @@ class FlowPlannerNet(nn.Module):
     # --- vector field v_ψ ------------------------------------------------------------------
     def time_embedding(self, s: torch.Tensor) -> torch.Tensor:
         """Flow time (B,) -> its embedding (B, d)."""
-        return self.time_mlp(sinusoidal(s, self.cfg.d))  # type: ignore[no-any-return]
+        return self.time_mlp(sinusoidal(s, self.cfg.vf_width or self.cfg.d))  # type: ignore[no-any-return]
 
     def velocity(
         self,
@@ -276,9 +282,16 @@ class FlowPlanner:
             raise ValueError(f"point_pace must be > 0, got {self.point_pace}")
 
     @classmethod
-    def load(cls, path: str | None = None, critic_path: str | None = None) -> FlowPlanner:
-        """`path` = planner checkpoint folder (None = shipped); the critic likewise."""
-        ckpt = resolve(path, cls.name)
+    def load(
+        cls, path: str | None = None, critic_path: str | None = None, variant: str = "default"
+    ) -> FlowPlanner:
+        """`path` = planner checkpoint folder (None = the shipped `variant`: "default", or
+        "fast", the distilled narrow vector field in `planner_fast`); the critic likewise."""
+        if variant not in VARIANTS:
+            raise ValueError(f"planner variant must be one of {sorted(VARIANTS)}, got {variant!r}")
+        ckpt = resolve(path, VARIANTS[variant])
+        if ckpt is None and variant != "default":
+            raise FileNotFoundError(f"no shipped {VARIANTS[variant]} checkpoint")
         if ckpt is None:
             net = FlowPlannerNet(PlannerConfig())
         else:

@@ -154,6 +154,9 @@ class PlannerOptions:
     euler_steps: int = 5  # J
     route: bool = True
     recovery: bool = True
+    variant: str = "default"  # the shipped planner: "default" or "fast"
+    checkpoint: str | None = None  # planner checkpoint folder (None = the shipped `variant`)
+    critic_checkpoint: str | None = None
 
     @classmethod
     def from_config(cls, cfg: dict[str, Any]) -> PlannerOptions:
@@ -183,7 +186,7 @@ def main(comp: Component) -> None:
     n_cand, steps = opts.n_candidates, opts.euler_steps
     use_route = opts.route
     use_recovery = use_route and opts.recovery
-    planner = FlowPlanner.load()
+    planner = FlowPlanner.load(opts.checkpoint, opts.critic_checkpoint, opts.variant)
     slots = comp.closing(SlotSource(comp))
     obs_feed = ObsFeed(comp)
     # the robot's own map for the point-goal route (per episode), with the camera's field of view
@@ -193,6 +196,7 @@ def main(comp: Component) -> None:
     map_episode: str | None = None
     comp.extra_values = lambda: {
         "models_loaded": 1.0,
+        "planner_vf_width": float(planner.cfg.vf_width or planner.cfg.d),  # which planner runs
         "slot_barrier_timeouts": float(slots.barrier_timeouts),
         "obs_barrier_timeouts": float(obs_feed.timeouts),
         "route_searches": float(egomap.replans),

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -15,11 +16,13 @@ CELL_KEYS = {
 }  # fmt: skip
 
 
-def _bench(out: Path, *extra: str) -> subprocess.CompletedProcess[str]:
+def _bench(
+    out: Path, *extra: str, env: dict[str, str] | None = None
+) -> subprocess.CompletedProcess[str]:
     cmd = [sys.executable, "-m", "sparkd", "bench", "--task", "pointnav", "--split", "val",
            "--methods", "pathfollower,orca", "--episodes", "3", "--out", str(out), "--json",
            "--no-progress", *extra]  # fmt: skip
-    return subprocess.run(cmd, capture_output=True, text=True, timeout=240, check=False)
+    return subprocess.run(cmd, capture_output=True, text=True, timeout=240, check=False, env=env)
 
 
 @pytest.mark.slow
@@ -62,3 +65,15 @@ def test_bench_rejects_unknown_method(tmp_path: Path) -> None:
            "--out", str(tmp_path), "--no-progress"]  # fmt: skip
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=120, check=False)
     assert p.returncode == 2 and "did you mean 'pathfollower'" in p.stderr
+
+
+def test_a_rerun_with_another_planner_is_refused_not_mixed(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    p = _bench(out, "--episodes", "1")
+    assert p.returncode == 0, p.stderr
+    before = (out / "results.jsonl").read_text()
+    assert {json.loads(x)["planner"] for x in before.splitlines()} == {"default"}
+    env = {**os.environ, "SPARKD_PLANNER__VARIANT": "fast"}
+    again = _bench(out, "--episodes", "2", env=env)
+    assert again.returncode == 2 and "use another --out" in again.stderr
+    assert (out / "results.jsonl").read_text() == before  # nothing appended

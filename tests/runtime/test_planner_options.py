@@ -1,8 +1,11 @@
 """The planner process reads its options from the resolved config under PlannerSettings' names."""
 
 from dataclasses import fields
+from pathlib import Path
 
-from sparkd.config import PlannerSettings, resolve_config
+import pytest
+
+from sparkd.config import ConfigError, PlannerSettings, resolve_config
 from sparkd.runtime.planner import PlannerOptions
 
 
@@ -28,3 +31,17 @@ def test_options_come_from_the_config_the_component_is_given() -> None:
     assert (opts.period_s, opts.max_slot_age_s) == (0.2, 1.5)
     assert not opts.route and not opts.recovery
     assert PlannerOptions.from_config({}) == PlannerOptions()
+
+
+def test_a_planner_checkpoint_is_taken_from_the_config_and_checked(tmp_path: Path) -> None:
+    from tiny_planner import TINY
+
+    from sparkd.models.planner import FlowPlanner, FlowPlannerNet
+
+    FlowPlanner(FlowPlannerNet(TINY)).save(str(tmp_path / "planner"))
+    cfg = resolve_config(overrides={"planner.checkpoint": str(tmp_path / "planner")})
+    opts = PlannerOptions.from_config(cfg.model_dump(mode="json"))
+    assert opts.checkpoint == str(tmp_path / "planner") and opts.critic_checkpoint is None
+    assert FlowPlanner.load(opts.checkpoint, opts.critic_checkpoint).cfg == TINY
+    with pytest.raises(ConfigError, match="not a checkpoint folder"):
+        resolve_config(overrides={"planner.critic_checkpoint": str(tmp_path)})
