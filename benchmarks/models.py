@@ -1,4 +1,4 @@
-"""Model performance: planner cycle, VLM prefill/decode, streaming overhead, bridge vs prefix, the
+"""Model performance: planner cycle (the default and the fast planner), VLM prefill/decode, streaming overhead, bridge vs prefix, the
 s1 own-map route (EgoMap update + waypoint per plan, replayed over a real val episode) and the
 stall recovery's rescue trajectory.
 
@@ -32,6 +32,35 @@ def timeit(fn: Callable[[], object], repeats: int, warmup: int = 3) -> dict[str,
         "p99_ms": float(np.percentile(a, 99)),
         "mean_ms": float(a.mean()),
     }
+
+
+def interleaved(
+    fns: dict[str, Callable[[], object]], repeats: int, block: int = 10, warmup: int = 3
+) -> dict[str, dict[str, float]]:
+    """`timeit` for several functions in alternating blocks of `block` calls, so that a host
+    whose speed drifts (shared cloud cores) slows them all alike; adds each one's ratio to the
+    first one's p50."""
+    for fn in fns.values():
+        for _ in range(warmup):
+            fn()
+    ts: dict[str, list[float]] = {name: [] for name in fns}
+    for _ in range(max(1, repeats // block)):
+        for name, fn in fns.items():
+            for _ in range(block):
+                t = time.perf_counter()
+                fn()
+                ts[name].append(time.perf_counter() - t)
+    out = {}
+    first = float(np.percentile(ts[next(iter(fns))], 50))
+    for name, v in ts.items():
+        a = np.asarray(v) * 1e3
+        out[name] = {
+            "p50_ms": float(np.percentile(a, 50)),
+            "p99_ms": float(np.percentile(a, 99)),
+            "mean_ms": float(a.mean()),
+            "vs_first_p50": float(np.percentile(a, 50)) / (first * 1e3),
+        }
+    return out
 
 
 def route_benchmark(min_plans: int = 300) -> dict[str, dict[str, float]]:
@@ -112,13 +141,21 @@ def main() -> int:
     vlm = VlmReasoner.load()
     slots = np.zeros(planner.slot_shape, np.float32)
     res: dict[str, dict[str, float]] = {}
-    res["planner cycle point (Nc=16, J=5, critic)"] = timeit(
-        lambda: planner.plan(rgb, depth, PointGoal(np.array([3.0, 1.0])), n_candidates=16, steps=5),
-        args.repeats,
-    )
-    res["planner cycle slots (Nc=16, J=5, critic)"] = timeit(
-        lambda: planner.plan(rgb, depth, SlotGoal(slots), n_candidates=16, steps=5), args.repeats
-    )
+    point = PointGoal(np.array([3.0, 1.0]))
+    planners = {"": planner}
+    try:
+        planners[", fast"] = FlowPlanner.load(variant="fast")
+    except FileNotFoundError:
+        print("no shipped fast planner (sparkd train distill): timing the default one only")
+    cycles: dict[str, Callable[[], object]] = {}
+    for tag, p in planners.items():
+        cycles[f"planner cycle point (Nc=16, J=5, critic{tag})"] = lambda p=p: p.plan(
+            rgb, depth, point, n_candidates=16, steps=5
+        )
+        cycles[f"planner cycle slots (Nc=16, J=5, critic{tag})"] = lambda p=p: p.plan(
+            rgb, depth, SlotGoal(slots), n_candidates=16, steps=5
+        )
+    res.update(interleaved(cycles, args.repeats))
     frames = rng.integers(0, 255, (8, 64, 64, 3), dtype=np.uint8)
     instr = "Walk towards the brown desk in the office area. Stop next to the desk."
     k_gen = 24

@@ -9,7 +9,7 @@ import pytest
 
 from sparkd.models.checkpoint import ASSETS
 
-ALL = ("planner", "critic", "vlm", "bridge", "bridge_meanpool")
+ALL = ("planner", "planner_fast", "critic", "vlm", "bridge", "bridge_meanpool")
 
 
 def shipped(name: str) -> bool:
@@ -30,17 +30,42 @@ def test_assets_within_budget_and_documented() -> None:
     assert total <= 25 * 2**20
 
 
-@pytest.mark.skipif(not shipped("planner"), reason="no shipped planner checkpoint")
-def test_shipped_planner_runs() -> None:
-    from sparkd.models.planner import FlowPlanner, PointGoal
+@pytest.mark.parametrize("variant", ["default", "fast"])
+def test_shipped_planner_runs(variant: str) -> None:
+    from sparkd.models.planner import VARIANTS, FlowPlanner, PointGoal
 
-    p = FlowPlanner.load()
+    if not shipped(VARIANTS[variant]):
+        pytest.skip(f"no shipped {VARIANTS[variant]} checkpoint")
+    p = FlowPlanner.load(variant=variant)
     rng = np.random.default_rng(0)
     rgb = rng.integers(0, 255, (64, 64, 3), dtype=np.uint8)
     depth = np.full((64, 64), 4.0, np.float32)
     res = p.plan(rgb, depth, PointGoal(np.array([4.0, 0.0])))
     assert res.candidates.shape == (16, 12, 3)
     assert res.traj[-1, 0] > 0.3  # an open view and a goal ahead: it moves forward
+
+
+@pytest.mark.skipif(
+    not (shipped("planner") and shipped("planner_fast")), reason="no shipped fast planner"
+)
+def test_the_fast_planner_shares_c_t_and_samples_like_the_default() -> None:
+    import torch
+
+    from sparkd.models.planner import FlowPlanner, PointGoal
+    from sparkd.train.distill import SHARED_PREFIXES
+
+    default, fast = FlowPlanner.load(), FlowPlanner.load(variant="fast")
+    assert fast.cfg.vf_width is not None and fast.cfg.vf_width < default.cfg.d
+    shared = {k: v for k, v in default.net.state_dict().items() if k.startswith(SHARED_PREFIXES)}
+    fast_state = fast.net.state_dict()
+    assert shared and all(torch.equal(fast_state[k], v) for k, v in shared.items())
+    rng = np.random.default_rng(1)
+    rgb = rng.integers(0, 255, (64, 64, 3), dtype=np.uint8)
+    depth = np.full((64, 64), 4.0, np.float32)
+    goal = PointGoal(np.array([3.0, 1.0]))
+    a, b = (p.plan(rgb, depth, goal, seed=3) for p in (default, fast))
+    gap = np.linalg.norm(a.candidates[:, -1, :2] - b.candidates[:, -1, :2], axis=-1)
+    assert float(gap.mean()) < 0.3  # the same noise ends within a few tens of cm (m)
 
 
 @pytest.mark.skipif(

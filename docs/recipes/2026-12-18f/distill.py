@@ -45,6 +45,9 @@ def main() -> None:
     ap.add_argument("--lr", type=float, default=1e-3)
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--resume", action="store_true")
+    ap.add_argument(
+        "--extra", nargs="*", default=[], help="more PointNav .npz files (e.g. student rollouts)"
+    )
     args = ap.parse_args()
     logging.basicConfig(level=logging.INFO)
     torch.set_num_threads(1)
@@ -56,6 +59,9 @@ def main() -> None:
     if on_path.exists():
         on, _ = split_last(load(on_path), 5)
         pn = concat([pn, on])
+    extra = [Path(p) for p in args.extra]
+    for p in extra:  # their last 5 episodes are held out too
+        pn = concat([pn, split_last(load(p), 5)[0]])
     vln, vln_ho = split_last(load("data/distill/vln_expert.npz"), 10)
     reasoner = VlmReasoner.load()
     bridges = [LatentBridge.load(), LatentBridge.load(kind="meanpool")]
@@ -86,7 +92,8 @@ def main() -> None:
         progress=True,
         data_meta={
             "files": ["data/distill/pn_expert.npz", "data/distill/vln_expert.npz"]
-            + ([str(on_path)] if on_path.exists() else []),
+            + ([str(on_path)] if on_path.exists() else [])
+            + [str(p) for p in extra],
             "episodes": "pointnav + vln train seeds 0..239 (240..249 held out)"
             + (", pointnav on-policy train seeds 5300..5394" if on_path.exists() else ""),
             "data_seed": 7,
