@@ -32,7 +32,7 @@ from sparkd.models.bridge import BridgeConfig, LatentBridge, LatentBridgeNet
 from sparkd.models.planner import LANG, FlowPlanner, FlowPlannerNet
 from sparkd.models.reasoning import HEADINGS
 from sparkd.models.vlm import VlmReasoner
-from sparkd.train.common import fit, metadata, setup
+from sparkd.train.common import fit, metadata, setup, state_file
 from sparkd.train.planner import obs_batch, point_loss
 from sparkd.train.vlm import VlmBatcher
 
@@ -296,7 +296,7 @@ def train_bridge(
         steps=steps,
         lr=lr,
         params=groups,
-        state_path=(state_dir or out.parent) / f"{out.name}.state.safetensors",
+        state_path=state_file(out, state_dir),
         resume=resume,
         progress=progress,
         desc=f"bridge[{kind}]",

@@ -166,6 +166,12 @@ def _main_thread() -> bool:
     return threading.current_thread() is threading.main_thread()
 
 
+def state_file(out: Path, state_dir: Path | None = None) -> Path:
+    """Where the resumable training state of the checkpoint `out` lives: `state_dir` (default:
+    next to `out`) / `<name>.state.safetensors`."""
+    return (state_dir or out.parent) / f"{out.name}.state.safetensors"
+
+
 def metadata(**kw: Any) -> dict[str, Any]:
     return {"date": dt.datetime.now(dt.UTC).isoformat(timespec="seconds"), **kw}
 

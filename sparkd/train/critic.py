@@ -21,7 +21,7 @@ import torch.nn.functional as F
 
 from sparkd.models.critic import CriticConfig, Motion, SafetyCritic, SafetyCriticNet
 from sparkd.models.obs import depth_channel, ego_motion, rgbd_tensor
-from sparkd.train.common import fit, metadata, setup
+from sparkd.train.common import fit, metadata, setup, state_file
 
 log = logging.getLogger(__name__)
 
@@ -132,7 +132,7 @@ def train_critic(
         lambda _s: critic_loss(net, data, rng, batch),
         steps=steps,
         lr=lr,
-        state_path=(state_dir or out.parent) / f"{out.name}.state.safetensors",
+        state_path=state_file(out, state_dir),
         resume=resume,
         progress=progress,
         desc="critic",

@@ -31,7 +31,7 @@ import torch
 from sparkd.models.bridge import LatentBridgeNet
 from sparkd.models.obs import goal_features
 from sparkd.models.planner import LANG, NONE, POINT, FlowPlanner, FlowPlannerNet
-from sparkd.train.common import fit, metadata, setup
+from sparkd.train.common import fit, metadata, setup, state_file
 from sparkd.train.planner import obs_batch
 
 log = logging.getLogger(__name__)
@@ -221,7 +221,7 @@ def distill_planner(
         loss,
         steps=steps,
         lr=lr,
-        state_path=(state_dir or out.parent) / f"{out.name}.state.safetensors",
+        state_path=state_file(out, state_dir),
         resume=resume,
         progress=progress,
         desc=f"distill[w{width}]",

@@ -26,7 +26,7 @@ from sparkd.models.planner import (
     PlannerConfig,
     with_motion,
 )
-from sparkd.train.common import fit, metadata, setup
+from sparkd.train.common import fit, metadata, setup, state_file
 from sparkd.train.critic import previous_index
 
 log = logging.getLogger(__name__)
@@ -126,7 +126,7 @@ def train_planner(
         lambda _s: point_loss(net, data, rng, batch),
         steps=steps,
         lr=lr,
-        state_path=(state_dir or out.parent) / f"{out.name}.state.safetensors",
+        state_path=state_file(out, state_dir),
         resume=resume,
         progress=progress,
         desc="planner",

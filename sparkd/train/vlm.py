@@ -17,7 +17,7 @@ import torch
 from sparkd.models.reasoning import answer_vocabulary
 from sparkd.models.tokenizer import WordTokenizer
 from sparkd.models.vlm import TinyVlm, VlmConfig, VlmReasoner
-from sparkd.train.common import fit, metadata, setup
+from sparkd.train.common import fit, metadata, setup, state_file
 from sparkd.train.data import history_index
 
 log = logging.getLogger(__name__)
@@ -217,7 +217,7 @@ def train_vlm(
         loss,
         steps=steps,
         lr=lr,
-        state_path=(state_dir or out.parent) / f"{out.name}.state.safetensors",
+        state_path=state_file(out, state_dir),
         resume=resume,
         progress=progress,
         desc="vlm",

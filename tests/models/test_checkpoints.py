@@ -34,8 +34,7 @@ def test_assets_within_budget_and_documented() -> None:
 def test_shipped_planner_runs(variant: str) -> None:
     from sparkd.models.planner import VARIANTS, FlowPlanner, PointGoal
 
-    if not shipped(VARIANTS[variant]):
-        pytest.skip(f"no shipped {VARIANTS[variant]} checkpoint")
+    assert shipped(VARIANTS[variant]), f"the {VARIANTS[variant]} checkpoint is not shipped"
     p = FlowPlanner.load(variant=variant)
     rng = np.random.default_rng(0)
     rgb = rng.integers(0, 255, (64, 64, 3), dtype=np.uint8)
@@ -45,9 +44,6 @@ def test_shipped_planner_runs(variant: str) -> None:
     assert res.traj[-1, 0] > 0.3  # an open view and a goal ahead: it moves forward
 
 
-@pytest.mark.skipif(
-    not (shipped("planner") and shipped("planner_fast")), reason="no shipped fast planner"
-)
 def test_the_fast_planner_shares_c_t_and_samples_like_the_default() -> None:
     import torch
 
