@@ -1,6 +1,7 @@
 """Paired comparison of two `sparkd bench` results.jsonl files on their shared seeds.
 
-python docs/recipes/2026-12-18f/pair.py BASE.jsonl OTHER.jsonl   (prints OTHER − BASE, 95 % CI)
+python docs/recipes/2026-12-18f/pair.py BASE.jsonl OTHER.jsonl [METHOD [MODE]]
+(prints OTHER − BASE with 95 % paired bootstrap CIs; rows filtered by method and mode if given)
 """
 
 import json
@@ -11,12 +12,18 @@ import numpy as np
 from sparkd.bench.metrics import paired_bootstrap_diff
 
 
-def rows(path: str) -> dict[int, dict]:
+def rows(path: str, method: str | None, mode: str | None) -> dict[int, dict]:
     with open(path) as f:
-        return {r["seed"]: r for r in map(json.loads, f) if r}
+        return {
+            r["seed"]: r
+            for r in map(json.loads, f)
+            if r and r["method"] == (method or r["method"]) and r["mode"] == (mode or r["mode"])
+        }
 
 
-a, b = rows(sys.argv[1]), rows(sys.argv[2])
+method = sys.argv[3] if len(sys.argv) > 3 else None
+mode = sys.argv[4] if len(sys.argv) > 4 else None
+a, b = rows(sys.argv[1], method, mode), rows(sys.argv[2], method, mode)
 common = sorted(set(a) & set(b))
 print("paired episodes", len(common), "planner", {r.get("planner", "default") for r in b.values()})
 for k in ("SR", "SPL", "Col", "NE"):
