@@ -51,6 +51,15 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     p.add_argument("--hf-device", default="cpu", help="torch device of the --hf model")
     p.add_argument("--hf-tokens", type=int, default=24, help="answer tokens per sample (--hf)")
     p.add_argument(
+        "--answers",
+        choices=("own", "label"),
+        default="own",
+        help="bridge stage: the answers whose hidden states the bridges learn from: the VLM's "
+        "own greedy answers, right or wrong (the shipped bridges), or the privileged labels "
+        "teacher-forced through the frozen VLM, so that the slots follow what an answer says "
+        "(docs/models.md, session of 2026-12-18 15:15 UTC)",
+    )
+    p.add_argument(
         "--width",
         type=int,
         default=64,
@@ -179,14 +188,16 @@ def _run_stage(stage: str, args: argparse.Namespace, root: Path, ddir: Path) -> 
     if stage == "bridge":
         from sparkd.models.planner import FlowPlanner
         from sparkd.models.vlm import VlmReasoner
-        from sparkd.train.bridge import train_bridge, vlm_hidden
+        from sparkd.train.bridge import forced_hidden, train_bridge, vlm_hidden
         from sparkd.train.planner import concat
 
         vln = load(vln_path)
         vln = {k: v for k, v in vln.items() if len(v) == len(vln["episode"])}
         pn = concat([load(pn_path), vln])
         reasoner = VlmReasoner.load(str(root / "vlm"))
-        _, hidden, lengths = vlm_hidden(reasoner, vln, progress=True)
+        answers = forced_hidden if args.answers == "label" else vlm_hidden
+        _, hidden, lengths = answers(reasoner, vln, progress=True)
+        files = {**files, "answers": args.answers}
         planner = FlowPlanner.load(str(root / "planner")).net
         out = {}
         out["xattn"] = train_bridge(

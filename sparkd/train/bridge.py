@@ -22,7 +22,7 @@ from __future__ import annotations
 import json
 import logging
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 import torch
@@ -70,6 +70,54 @@ def vlm_hidden(
         first_eos = torch.where(ended.any(1), ended.argmax(1) + 1, torch.full((len(idx),), k))
         lengths[idx] = first_eos.numpy()
     r.streamer.reset()
+    return toks, hid, lengths
+
+
+def forced_hidden(
+    r: VlmReasoner,
+    data: dict[str, np.ndarray],
+    batch: int = 64,
+    progress: bool = False,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Like `vlm_hidden`, but for the samples' own `answer` texts (the privileged labels)
+    teacher-forced through the frozen VLM in one pass per batch: the stream layers' states at
+    the positions that predict each answer token, i.e. what the streamer would record had the
+    VLM said that answer. Shapes as `vlm_hidden`'s (lengths count the <eos>)."""
+    b = VlmBatcher(data, r.tokenizer, r.cfg)
+    k_max = r.cfg.max_answer + 1
+    n_l, d = len(r.stream_layers), r.hidden_dim
+    toks = np.full((b.n, k_max), r.tokenizer.pad_id, np.int32)
+    hid = np.zeros((b.n, k_max, n_l, d), np.float16)
+    lengths = np.zeros(b.n, np.int32)
+    outputs: dict[int, torch.Tensor] = {}
+
+    def hook(slot: int) -> Any:
+        def grab(_m: nn.Module, _i: Any, out: torch.Tensor) -> None:
+            outputs[slot] = out
+
+        return grab
+
+    layers = cast(nn.ModuleList, r.model.layers)
+    handles = [layers[i].register_forward_hook(hook(s)) for s, i in enumerate(r.stream_layers)]
+    it = range(0, b.n, batch)
+    if progress:
+        from tqdm import tqdm
+
+        it = tqdm(it, desc="forced hidden", dynamic_ncols=True)
+    try:
+        for s in it:
+            idx = np.arange(s, min(s + batch, b.n))
+            frames, prompt, answer = b.batch(idx, np.zeros(len(idx), bool))
+            with torch.inference_mode():
+                r.model(frames, torch.cat([prompt, answer[:, :-1]], dim=1))
+            first = r.cfg.n_visual + prompt.shape[1] - 1  # position predicting answer[0]
+            h = torch.stack([outputs[j] for j in range(n_l)], dim=2)  # (B, T, L, D)
+            hid[idx] = h[:, first : first + k_max].numpy().astype(np.float16)
+            toks[idx] = answer.numpy()
+            lengths[idx] = (answer != r.tokenizer.pad_id).sum(1).numpy()
+    finally:
+        for handle in handles:
+            handle.remove()
     return toks, hid, lengths
 
 

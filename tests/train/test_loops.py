@@ -12,7 +12,7 @@ from sparkd.models.bridge import LatentBridge
 from sparkd.models.critic import CriticConfig, SafetyCritic
 from sparkd.models.planner import FlowPlanner, FlowPlannerNet, PlannerConfig
 from sparkd.models.vlm import VlmConfig, VlmReasoner
-from sparkd.train.bridge import train_bridge, vlm_hidden
+from sparkd.train.bridge import forced_hidden, train_bridge, vlm_hidden
 from sparkd.train.common import fit, load_state
 from sparkd.train.critic import train_critic
 from sparkd.train.planner import train_planner
@@ -76,6 +76,26 @@ def test_vlm_and_bridge_loops(tmp_path: Path) -> None:
     b = LatentBridge.load(str(tmp_path / "bridge"))
     assert b(hidden[0, :3].astype(np.float32)).shape == (8, 16)
     FlowPlanner.load(str(tmp_path / "planner"))
+
+
+def test_forced_hidden_of_the_own_answer_is_what_the_streamer_records(tmp_path: Path) -> None:
+    d = synthetic()
+    train_vlm(d, tmp_path / "vlm", steps=30, batch=8, lr=3e-3, cfg=TINY_V, val=d)
+    r = VlmReasoner.load(str(tmp_path / "vlm"))
+    toks, hidden, lengths = vlm_hidden(r, d, batch=10)
+    own = {**d, "answer": np.array([r.tokenizer.decode(t) for t in toks])}
+    toks_f, hidden_f, lengths_f = forced_hidden(r, own, batch=7)
+    assert (lengths_f == lengths).all()
+    for i, k in enumerate(lengths):
+        # an answer cut at max_answer tokens ends with <eos> when forced, not with its next word
+        n = min(int(k), TINY_V.max_answer)
+        assert (toks_f[i, :n] == toks[i, :n]).all()
+        np.testing.assert_allclose(
+            hidden_f[i, :k].astype(np.float32), hidden[i, :k].astype(np.float32), atol=2e-2
+        )
+    # another answer text gives other states from its first differing token on
+    _, hidden_l, _ = forced_hidden(r, d, batch=7)
+    assert np.abs(hidden_l.astype(np.float32) - hidden_f.astype(np.float32)).max() > 0.1
 
 
 def test_fit_resume_restores_state(tmp_path: Path) -> None:
