@@ -104,6 +104,11 @@ def run(args: argparse.Namespace) -> int:
             "--hf trains only the bridge stage, into a folder of its own: "
             "sparkd train bridge --hf PATH --out DIR (the shipped bridges fit the embedded VLM)"
         )
+    if args.hf is not None and args.answers == "label":
+        raise SystemExit(
+            "--answers label teacher-forces the labels through the embedded VLM; with --hf the "
+            "bridges learn from the model's own answers (--answers own)"
+        )
     root = Path(args.out) if args.out else ASSETS
     ddir = Path(args.data_dir)
     every = ["data", "planner", "critic", "vlm", "bridge", "distill"]

@@ -102,6 +102,16 @@ def test_cli_refuses_to_overwrite_the_shipped_bridges_with_an_hf_one(tmp_path: P
     assert run.returncode != 0 and "--out DIR" in run.stderr
 
 
+def test_cli_refuses_label_answers_for_an_hf_model(tmp_path: Path) -> None:
+    run = subprocess.run(
+        [sys.executable, "-m", "sparkd", "train", "bridge", "--hf", str(tmp_path), "--out",
+         str(tmp_path / "out"), "--answers", "label"],
+        cwd=ROOT, capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert run.returncode != 0 and "--answers own" in run.stderr
+    assert not (tmp_path / "out").exists()
+
+
 def test_cli_says_which_training_data_is_missing(tmp_path: Path) -> None:
     run = subprocess.run(
         [sys.executable, "-m", "sparkd", "train", "bridge", "--hf", str(tmp_path), "--out",

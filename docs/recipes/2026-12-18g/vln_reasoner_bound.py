@@ -10,6 +10,9 @@ out). What the reasoner's answer is, per MODE:
            the geodesic path, target visibility, people, goal distance, the action), teacher-forced
            through the shipped VLM so the bridge gets that answer's hidden states -- a bound on a
            perfect reasoner, NOT a method
+  route    the label's answer teacher-forced (as `label`), but the episode ends only on the VLM's
+           own "stop" (generated alongside): perfect direction, the VLM's own arrival judgement
+           -- a bound, NOT a method
   seen     the label's answer while the target is in view in the label's sense (< 5 m, camera
            cone, line of sight), the VLM's own answer otherwise -- a bound on perfect perception
            of a target in view, NOT a method
@@ -37,7 +40,7 @@ from sparkd.train.evaluate import PLAN_EVERY, _result, episode_line
 
 torch.set_num_threads(1)
 mode, n, off, out = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), Path(sys.argv[4])
-assert mode in ("vlm", "label", "seen"), mode
+assert mode in ("vlm", "label", "route", "seen"), mode
 reasoner = VlmReasoner.load(sys.argv[6] if len(sys.argv) > 6 and sys.argv[6] else None)
 planner = FlowPlanner.load()
 bridge = LatentBridge.load(sys.argv[5] if len(sys.argv) > 5 and sys.argv[5] else None)
@@ -85,12 +88,16 @@ for i, spec in enumerate(make_episodes("vln", "val", n, seed_offset=off)):
             obs = world.observe()
             frames = [*frames, obs.rgb][-reasoner.cfg.n_frames :]
             lab = reasoning_labels(world, target, half_fov)
-            use_label = mode == "label" or (mode == "seen" and lab.target_bearing is not None)
+            use_label = mode in ("label", "route") or (
+                mode == "seen" and lab.target_bearing is not None
+            )
             if use_label:
                 hidden, text = forced(np.stack(frames), spec.instruction, lab.answer())
                 forced_cycles += 1
             else:
                 hidden, text = own(np.stack(frames), spec.instruction)
+            if mode == "route":  # the stop is the VLM's own
+                text = own(np.stack(frames), spec.instruction)[1]
             cycles += 1
             cycle_t = t
             if says_stop(text):
