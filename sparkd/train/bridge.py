@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import json
 import logging
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 from typing import Any, cast
 
@@ -39,24 +40,35 @@ from sparkd.train.vlm import VlmBatcher
 log = logging.getLogger(__name__)
 
 
+def _answer_buffers(r: VlmReasoner, n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Empty tokens (n, K) (pad), hidden (n, K, L, D) float16 and lengths (n,) for K = the
+    longest answer + <eos>."""
+    k_max = r.cfg.max_answer + 1
+    toks = np.full((n, k_max), r.tokenizer.pad_id, np.int32)
+    hid = np.zeros((n, k_max, len(r.stream_layers), r.hidden_dim), np.float16)
+    return toks, hid, np.zeros(n, np.int32)
+
+
+def _batches(n: int, batch: int, progress: str | None) -> Iterator[np.ndarray]:
+    """Sample indices 0..n-1 in consecutive batches; a progress bar named `progress` if set."""
+    it: Iterable[int] = range(0, n, batch)
+    if progress is not None:
+        from tqdm import tqdm
+
+        it = tqdm(it, desc=progress, dynamic_ncols=True)
+    for s in it:
+        yield np.arange(s, min(s + batch, n))
+
+
 def vlm_hidden(
     r: VlmReasoner, data: dict[str, np.ndarray], batch: int = 64, progress: bool = False
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """tokens (S, K) int32, hidden (S, K, L, D) float16, lengths (S,) of the VLM's own answers."""
     b = VlmBatcher(data, r.tokenizer, r.cfg)
     k_max = r.cfg.max_answer + 1
-    n_l, d = len(r.stream_layers), r.hidden_dim
-    toks = np.full((b.n, k_max), r.tokenizer.pad_id, np.int32)
-    hid = np.zeros((b.n, k_max, n_l, d), np.float16)
-    lengths = np.zeros(b.n, np.int32)
+    toks, hid, lengths = _answer_buffers(r, b.n)
     r.streaming = True
-    it = range(0, b.n, batch)
-    if progress:
-        from tqdm import tqdm
-
-        it = tqdm(it, desc="vlm hidden", dynamic_ncols=True)
-    for s in it:
-        idx = np.arange(s, min(s + batch, b.n))
+    for idx in _batches(b.n, batch, "vlm hidden" if progress else None):
         frames, prompt, _ = b.batch(idx, np.zeros(len(idx), bool))
         r.streamer.reset()
         t, h = r.model.greedy(
@@ -84,11 +96,8 @@ def forced_hidden(
     the positions that predict each answer token, i.e. what the streamer would record had the
     VLM said that answer. Shapes as `vlm_hidden`'s (lengths count the <eos>)."""
     b = VlmBatcher(data, r.tokenizer, r.cfg)
-    k_max = r.cfg.max_answer + 1
-    n_l, d = len(r.stream_layers), r.hidden_dim
-    toks = np.full((b.n, k_max), r.tokenizer.pad_id, np.int32)
-    hid = np.zeros((b.n, k_max, n_l, d), np.float16)
-    lengths = np.zeros(b.n, np.int32)
+    k_max, n_l = r.cfg.max_answer + 1, len(r.stream_layers)
+    toks, hid, lengths = _answer_buffers(r, b.n)
     outputs: dict[int, torch.Tensor] = {}
 
     def hook(slot: int) -> Any:
@@ -99,14 +108,8 @@ def forced_hidden(
 
     layers = cast(nn.ModuleList, r.model.layers)
     handles = [layers[i].register_forward_hook(hook(s)) for s, i in enumerate(r.stream_layers)]
-    it = range(0, b.n, batch)
-    if progress:
-        from tqdm import tqdm
-
-        it = tqdm(it, desc="forced hidden", dynamic_ncols=True)
     try:
-        for s in it:
-            idx = np.arange(s, min(s + batch, b.n))
+        for idx in _batches(b.n, batch, "forced hidden" if progress else None):
             frames, prompt, answer = b.batch(idx, np.zeros(len(idx), bool))
             with torch.inference_mode():
                 r.model(frames, torch.cat([prompt, answer[:, :-1]], dim=1))
