@@ -26,6 +26,11 @@ $PY docs/recipes/2026-12-18g/vln_reasoner_bound.py seen 20 8000 $D/seenA_8000.js
 $PY docs/recipes/2026-12-18g/vln_reasoner_bound.py seen 20 8020 $D/seenA_8020.json $D/lb_a/bridge
 wait
 $PY docs/recipes/2026-12-18g/merge.py $R/val_vln_bound_seen_bridgeA_2026-12-18g_fresh8000.json $D/seenA_8000.json $D/seenA_8020.json
+#    label answers drive, the VLM's own "stop" ends the episode (perfect direction, own stop)
+$PY docs/recipes/2026-12-18g/vln_reasoner_bound.py route 20 8000 $D/routeA_8000.json $D/lb_a/bridge &
+$PY docs/recipes/2026-12-18g/vln_reasoner_bound.py route 20 8020 $D/routeA_8020.json $D/lb_a/bridge
+wait
+$PY docs/recipes/2026-12-18g/merge.py $R/val_vln_bound_route_bridgeA_2026-12-18g_fresh8000.json $D/routeA_8000.json $D/routeA_8020.json
 #    instruction sensitivity, both objects in view, 100 fresh val pairs: bridge A vs shipped
 $PY docs/recipes/2026-12-18g/vis_val.py "" $D/lb_a/bridge $R/val_vis_bridgeA_2026-12-18g_fresh7500.json 100 val 7500
 $PY docs/recipes/2026-12-18g/vis_val.py "" "" $R/val_vis_shipped_2026-12-18g_fresh7500.json 100 val 7500
@@ -53,4 +58,6 @@ $PY $P $R/val_vln_bound_label_2026-12-18g_fresh8000.json $R/val_vln_bound_label_
 $PY $P $R/val_vln_bound_vlm_2026-12-18g_fresh8000.json $R/val_vln_bound_vlm_bridgeA_2026-12-18g_fresh8000.json
 $PY $P $R/val_vln_bound_vlm_bridgeA_2026-12-18g_fresh8000.json $R/val_vln_bound_label_bridgeA_2026-12-18g_fresh8000.json
 $PY $P $R/val_vln_bound_vlm_bridgeA_2026-12-18g_fresh8000.json $R/val_vln_bound_seen_bridgeA_2026-12-18g_fresh8000.json
+$PY $P $R/val_vln_bound_vlm_bridgeA_2026-12-18g_fresh8000.json $R/val_vln_bound_route_bridgeA_2026-12-18g_fresh8000.json
+$PY $P $R/val_vln_bound_label_bridgeA_2026-12-18g_fresh8000.json $R/val_vln_bound_route_bridgeA_2026-12-18g_fresh8000.json
 $PY $P $R/val_vln_vlm_2026-12-18g_fresh8100.json $R/val_vln_vlmG_bridgeG_2026-12-18g_fresh8100.json
