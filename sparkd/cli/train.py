@@ -125,6 +125,33 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _need_inputs(
+    stage: str, args: argparse.Namespace, root: Path, pn_path: Path, vln_path: Path
+) -> None:
+    """A clear error, before any work, when a stage's training data or the checkpoints it
+    builds on are missing (instead of a traceback from deep inside the loader)."""
+    data = {
+        "planner": [pn_path],
+        "critic": [pn_path, vln_path],
+        "vlm": [vln_path],
+        "bridge": [vln_path] if args.hf is not None else [pn_path, vln_path],
+        "distill": [pn_path, vln_path],
+    }.get(stage, [])
+    for path in data:
+        if not path.exists():
+            raise SystemExit(f"no training data at {path}: run `sparkd train data` first")
+    models = {
+        "bridge": [] if args.hf is not None else ["vlm", "planner"],
+        "distill": ["vlm", "planner", "bridge", "bridge_meanpool"],
+    }
+    for name in models.get(stage, []):
+        if not (root / name / "model.safetensors").exists():
+            raise SystemExit(
+                f"the {stage} stage builds on the {name} checkpoint, and {root / name} has none: "
+                f"train that stage into the same --out first, or copy sparkd/assets/{name} there"
+            )
+
+
 def _run_stage(stage: str, args: argparse.Namespace, root: Path, ddir: Path) -> Any:
     if stage == "data":
         return _data(args)
@@ -132,6 +159,7 @@ def _run_stage(stage: str, args: argparse.Namespace, root: Path, ddir: Path) -> 
 
     pn_path, vln_path = ddir / "train_pointnav.npz", ddir / "train_vln.npz"
     files = {"files": [str(pn_path), str(vln_path)], "split": "train", "data_seed": args.seed}
+    _need_inputs(stage, args, root, pn_path, vln_path)
     if stage == "planner":
         from sparkd.train.planner import concat, train_planner
 
@@ -261,9 +289,6 @@ def _distill(
     from sparkd.train.data import load
     from sparkd.train.distill import distill_planner
 
-    for path in (pn_path, vln_path):
-        if not path.exists():
-            raise SystemExit(f"no training data at {path}: run `sparkd train data` first")
     vln = load(vln_path)
     vln = {k: v for k, v in vln.items() if len(v) == len(vln["episode"])}
     reasoner = VlmReasoner.load(str(root / "vlm"))
@@ -304,8 +329,6 @@ def _hf_bridges(
     from sparkd.train.bridge import hf_hidden, train_bridge
     from sparkd.train.data import load
 
-    if not vln_path.exists():
-        raise SystemExit(f"no training data at {vln_path}: run `sparkd train data` first")
     vln = load(vln_path)
     vln = {k: v for k, v in vln.items() if len(v) == len(vln["episode"])}
     reasoner = HfReasoner.load(args.hf, device=args.hf_device)
