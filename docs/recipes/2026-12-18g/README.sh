@@ -52,6 +52,12 @@ $PY docs/recipes/2026-12-18g/vln_reasoner_bound.py vlm 30 8100 $D/vlmG_8100.json
 $PY docs/recipes/2026-12-18g/vln_reasoner_bound.py vlm 30 8130 $D/vlmG_8130.json data/vln_dagger/g/bridge data/vln_dagger/vlm_g
 wait
 $PY docs/recipes/2026-12-18g/merge.py $R/val_vln_vlmG_bridgeG_2026-12-18g_fresh8100.json $D/vlmG_8100.json $D/vlmG_8130.json
+#    60 more paired episodes (8160..8219), appended to both files
+$PY docs/recipes/2026-12-18g/vln_reasoner_bound.py vlm 60 8160 $D/vlm_8160.json &
+$PY docs/recipes/2026-12-18g/vln_reasoner_bound.py vlm 60 8160 $D/vlmG_8160.json data/vln_dagger/g/bridge data/vln_dagger/vlm_g
+wait
+$PY docs/recipes/2026-12-18g/merge.py $R/val_vln_vlm_2026-12-18g_fresh8100.json $R/val_vln_vlm_2026-12-18g_fresh8100.json $D/vlm_8160.json
+$PY docs/recipes/2026-12-18g/merge.py $R/val_vln_vlmG_bridgeG_2026-12-18g_fresh8100.json $R/val_vln_vlmG_bridgeG_2026-12-18g_fresh8100.json $D/vlmG_8160.json
 # paired bootstrap
 P=docs/recipes/2026-12-18g/paired.py
 $PY $P $R/val_vln_bound_label_2026-12-18g_fresh8000.json $R/val_vln_bound_label_bridgeA_2026-12-18g_fresh8000.json
