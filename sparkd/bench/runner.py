@@ -295,14 +295,15 @@ def run_bench(
     out.mkdir(parents=True, exist_ok=True)
     results = out / "results.jsonl"
     seeds = _seeds(settings)
-    planner = planner_in_use()
+    models = models_in_use()
     earlier = [r for r in read_results(results) if r.get("task") == settings.task]
-    other = {str(r.get("planner", "default")) for r in earlier} - {planner}
-    if other:
-        raise ValueError(
-            f"{results} holds {settings.task} runs made with planner {sorted(other)}, and this "
-            f"run's planner is {planner!r}: resuming would mix them; use another --out"
-        )
+    for key, now in models.items():
+        other = {str(r.get(key, MODEL_DEFAULTS[key])) for r in earlier} - {now}
+        if other:
+            raise ValueError(
+                f"{results} holds {settings.task} runs made with {key} {sorted(other)}, and this "
+                f"run's {key} is {now!r}: resuming would mix them; use another --out"
+            )
     done = {(r["seed"], r["method"], r["mode"]) for r in earlier}
     # One job per (seed, method, mode), seed-major: workers balance on single runs (a learned VLN
     # run takes 100× an oracle's), and an interrupted run has finished whole seeds first.
@@ -318,7 +319,7 @@ def run_bench(
         with results.open("a", encoding="utf-8") as f, _progress(total, progress) as bar:
             for rows in map_jobs(_job, jobs, workers=settings.workers, executor=settings.executor):
                 for row in rows:
-                    row["planner"] = planner
+                    row.update(models)
                     f.write(json.dumps(row) + "\n")
                     bar.update(1)
                     if on_row is not None:
@@ -334,13 +335,29 @@ def run_bench(
     return summary
 
 
-def planner_in_use() -> str:
-    """The planner the learned methods' planner process loads, from the resolved config (file
-    and `SPARKD_PLANNER__*` variables): "default", "fast" or "checkpoint:PATH"."""
+MODEL_DEFAULTS = {"planner": "default", "reasoner": "shipped"}  # rows written before the keys
+
+
+def models_in_use() -> dict[str, str]:
+    """The models the learned methods' processes load, from the resolved config (file and
+    `SPARKD_PLANNER__*` / `SPARKD_REASONER__*` variables). planner: "default", "fast" or
+    "checkpoint:PATH"; reasoner: "shipped", or the checkpoints that replace the shipped ones
+    ("vlm:PATH", "hf:PATH", "bridge:PATH", "meanpool:PATH", comma-separated)."""
     from sparkd.config import resolve_config
 
-    p = resolve_config().planner
-    return f"checkpoint:{p.checkpoint}" if p.checkpoint is not None else p.variant
+    cfg = resolve_config()
+    p, r = cfg.planner, cfg.reasoner
+    parts = []
+    if r.model_path is not None:
+        parts.append(f"{'hf' if r.backend == 'hf' else 'vlm'}:{r.model_path}")
+    if r.bridge_checkpoint is not None:
+        parts.append(f"bridge:{r.bridge_checkpoint}")
+    if r.meanpool_checkpoint is not None:
+        parts.append(f"meanpool:{r.meanpool_checkpoint}")
+    return {
+        "planner": f"checkpoint:{p.checkpoint}" if p.checkpoint is not None else p.variant,
+        "reasoner": ",".join(parts) or "shipped",
+    }
 
 
 class _NoBar:

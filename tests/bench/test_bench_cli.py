@@ -10,6 +10,8 @@ from pathlib import Path
 
 import pytest
 
+from sparkd.models.checkpoint import ASSETS
+
 CELL_KEYS = {
     "task", "method", "mode", "latency", "episodes", "SR", "NE", "SPL", "PSC", "Col", "AvgD",
     "lat_avg", "lat_max", "disp_avg", "disp_max", "ci95",
@@ -77,3 +79,9 @@ def test_a_rerun_with_another_planner_is_refused_not_mixed(tmp_path: Path) -> No
     again = _bench(out, "--episodes", "2", env=env)
     assert again.returncode == 2 and "use another --out" in again.stderr
     assert (out / "results.jsonl").read_text() == before  # nothing appended
+    # likewise another reasoner checkpoint (the rows record it as well)
+    assert {json.loads(x)["reasoner"] for x in before.splitlines()} == {"shipped"}
+    env = {**os.environ, "SPARKD_REASONER__BRIDGE_CHECKPOINT": str(ASSETS / "bridge")}
+    again = _bench(out, "--episodes", "2", env=env)
+    assert again.returncode == 2 and "reasoner" in again.stderr
+    assert (out / "results.jsonl").read_text() == before
