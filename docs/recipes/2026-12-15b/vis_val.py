@@ -1,11 +1,12 @@
 """Instruction sensitivity where it is observable (`visible_direction_check`: both objects in
 view) on N (scene, pose) pairs, with the VLM's head clause and every run's outcome recorded.
 
-.venv/bin/python docs/recipes/2026-12-15b/vis_val.py VLM BRIDGE OUT.json [N [SPLIT]]
+.venv/bin/python docs/recipes/2026-12-15b/vis_val.py VLM BRIDGE OUT.json [N [SPLIT [OFFSET]]]
 ("" = shipped). The pairs are `generate_pairs(N, split=SPLIT, seed_offset=0, seed=5,
 for_eval=True)`, the call of the one-shot test recipe (docs/recipes/2026-12-13/vln_test.py).
 Every choice was made with SPLIT=val (default); SPLIT=test with N=110 only re-records, after
-the choice, the per-run outcomes of the one-shot test check for paired CIs.
+the choice, the per-run outcomes of the one-shot test check for paired CIs. OFFSET (default 0,
+the pairs above) = generate_pairs' seed_offset: the 2026-12-18g checks use fresh val pairs at 7500.
 """
 
 import json
@@ -26,11 +27,12 @@ torch.set_num_threads(1)
 vlm, bridge, out = sys.argv[1:4]
 n_pairs = int(sys.argv[4]) if len(sys.argv) > 4 else 150
 SPLIT = sys.argv[5] if len(sys.argv) > 5 else "val"  # "test": the one-shot recipe's 110 pairs
+OFFSET = int(sys.argv[6]) if len(sys.argv) > 6 else 0
 r = VlmReasoner.load(vlm or None)
 b = LatentBridge.load(bridge or None)
 p = FlowPlanner.load()
 t0 = time.monotonic()
-pairs = generate_pairs(n_pairs, split=SPLIT, seed_offset=0, seed=5, for_eval=True)
+pairs = generate_pairs(n_pairs, split=SPLIT, seed_offset=OFFSET, seed=5, for_eval=True)
 n = len(pairs["t"]) // 2
 hit, head_ok = [], []
 for m in range(2 * n):

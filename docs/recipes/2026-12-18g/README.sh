@@ -32,8 +32,8 @@ $PY docs/recipes/2026-12-18g/vln_reasoner_bound.py route 20 8020 $D/routeA_8020.
 wait
 $PY docs/recipes/2026-12-18g/merge.py $R/val_vln_bound_route_bridgeA_2026-12-18g_fresh8000.json $D/routeA_8000.json $D/routeA_8020.json
 #    instruction sensitivity, both objects in view, 100 fresh val pairs: bridge A vs shipped
-$PY docs/recipes/2026-12-18g/vis_val.py "" $D/lb_a/bridge $R/val_vis_bridgeA_2026-12-18g_fresh7500.json 100 val 7500
-$PY docs/recipes/2026-12-18g/vis_val.py "" "" $R/val_vis_shipped_2026-12-18g_fresh7500.json 100 val 7500
+$PY docs/recipes/2026-12-15b/vis_val.py "" $D/lb_a/bridge $R/val_vis_bridgeA_2026-12-18g_fresh7500.json 100 val 7500
+$PY docs/recipes/2026-12-15b/vis_val.py "" "" $R/val_vis_shipped_2026-12-18g_fresh7500.json 100 val 7500
 # 3. DAgger for the language path: stream (shipped VLM, bridge A) drives 100 TRAIN episodes
 #    (seeds 6000..6099), the expert takes over 1 s segments with p = beta, every reasoner cycle
 #    labelled; fresh contrast pairs (train specs 0..)
