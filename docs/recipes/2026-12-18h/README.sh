@@ -30,3 +30,15 @@ $PY docs/recipes/2026-12-18g/merge.py $R/val_vln_vlm_2026-12-18h_fresh8300.json 
 P=docs/recipes/2026-12-18g/paired.py
 $PY $P $R/val_vln_seek_2026-12-18h_fresh8300.json $R/val_vln_seek_hint_2026-12-18h_fresh8300.json
 $PY $P $R/val_vln_vlm_2026-12-18h_fresh8300.json $R/val_vln_seek_hint_2026-12-18h_fresh8300.json
+# 4. a learned target detector (train split only; held out: the last 5 % of expert episodes and
+#    d_6050) in place of the perfect perception, with and without its stop
+$PY docs/recipes/2026-12-18h/target_detector.py 3000 $D/det.pt
+for s in stop nostop; do
+  $PY docs/recipes/2026-12-18h/vln_seek_detect.py $D/det.pt 40 8300 $D/sd_${s}_8300.json val $s &
+  $PY docs/recipes/2026-12-18h/vln_seek_detect.py $D/det.pt 40 8340 $D/sd_${s}_8340.json val $s
+  wait
+done
+$PY docs/recipes/2026-12-18g/merge.py $R/val_vln_seek_detect_2026-12-18h_fresh8300.json $D/sd_stop_8300.json $D/sd_stop_8340.json
+$PY docs/recipes/2026-12-18g/merge.py $R/val_vln_seek_detect_nostop_2026-12-18h_fresh8300.json $D/sd_nostop_8300.json $D/sd_nostop_8340.json
+$PY $P $R/val_vln_vlm_2026-12-18h_fresh8300.json $R/val_vln_seek_detect_2026-12-18h_fresh8300.json
+$PY $P $R/val_vln_seek_hint_2026-12-18h_fresh8300.json $R/val_vln_seek_detect_2026-12-18h_fresh8300.json

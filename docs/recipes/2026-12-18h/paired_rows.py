@@ -41,7 +41,9 @@ for k in keys:
     cells[k[:2]].append(k)
     cells[(k[0], "both")].append(k)
 print(f"{len(keys)} paired rows ({task}); base {base_path}, new {new_path}")
-print("| method | mode | N | SR base | SR new | SR new − base [95 % CI] | Col base | Col new | Col new − base [95 % CI] | ends base → new |")
+print(
+    "| method | mode | N | SR base | SR new | SR new − base [95 % CI] | Col base | Col new | Col new − base [95 % CI] | ends base → new |"
+)
 print("|---|---|---|---|---|---|---|---|---|---|")
 summary = {}
 for (method, mode), ks in sorted(cells.items()):
@@ -53,7 +55,9 @@ for (method, mode), ks in sorted(cells.items()):
         out[m] = (x.mean(), y.mean(), (y - x).mean(), lo, hi)
     ends_a = Counter(a[k]["end_reason"] for k in ks)
     ends_b = Counter(b[k]["end_reason"] for k in ks)
-    e = ", ".join(f"{r} {ends_a.get(r, 0)}→{ends_b.get(r, 0)}" for r in sorted(set(ends_a) | set(ends_b)))
+    e = ", ".join(
+        f"{r} {ends_a.get(r, 0)}→{ends_b.get(r, 0)}" for r in sorted(set(ends_a) | set(ends_b))
+    )
     s, c = out["SR"], out["Col"]
     print(
         f"| {method} | {mode} | {len(ks)} | {s[0]:.1f} | {s[1]:.1f} | {s[2]:+.1f} [{s[3]:+.1f}, {s[4]:+.1f}] "

@@ -34,7 +34,9 @@ from sparkd.sim.world import World
 from sparkd.train.data import _bearing, _line_of_sight, find_target
 from sparkd.train.evaluate import PLAN_EVERY, _result, episode_line
 
-_spec = importlib.util.spec_from_file_location("vln_explore", "docs/recipes/2026-12-18e/vln_explore.py")
+_spec = importlib.util.spec_from_file_location(
+    "vln_explore", "docs/recipes/2026-12-18e/vln_explore.py"
+)
 vx = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(vx)  # type: ignore[union-attr]
 STATED_RAD = {"ahead": 0.0, "left": math.pi / 2, "right": -math.pi / 2, "behind": math.pi}

@@ -33,7 +33,10 @@ for seed in range(offset, offset + n):
     stop = float(np.linalg.norm(tgt.center - xy)) - dist + 0.1
     los = _line_of_sight(scene, xy, np.asarray(tgt.center), stop)
     ref = np.asarray(spec.reference_path)
-    k = min(len(ref) - 1, max(1, int(np.searchsorted(np.cumsum(np.r_[0, np.hypot(*np.diff(ref, axis=0).T)]), 1.5))))
+    k = min(
+        len(ref) - 1,
+        max(1, int(np.searchsorted(np.cumsum(np.r_[0, np.hypot(*np.diff(ref, axis=0).T)]), 1.5))),
+    )
     path_b = _bearing(pose, ref[k])
     stated = stated_direction(spec.instruction or "")
     rows.append(
@@ -55,10 +58,16 @@ for seed in range(offset, offset + n):
 f = lambda key: 100.0 * np.mean([r[key] for r in rows])  # noqa: E731
 st = [r for r in rows if r["stated"]]
 print(f"{n} {split} VLN episodes from seed {offset}")
-print(f"target in the start room {f('same_room'):.1f} %; in view at the start {f('in_view'):.1f} %;"
-      f" in line of sight < 5 m (after turning on the spot) {f('los_5m'):.1f} %")
-print(f"instruction states a direction {100 * len(st) / n:.1f} %; of those it matches the path's"
-      f" first 1.5 m {100 * np.mean([r['stated_matches_path'] for r in st]):.1f} %")
-print(f"path passes a door {f('door_on_path'):.1f} %; rooms per scene median"
-      f" {np.median([r['rooms'] for r in rows]):.0f}; geodesic median {np.median([r['geodesic_m'] for r in rows]):.1f} m")
+print(
+    f"target in the start room {f('same_room'):.1f} %; in view at the start {f('in_view'):.1f} %;"
+    f" in line of sight < 5 m (after turning on the spot) {f('los_5m'):.1f} %"
+)
+print(
+    f"instruction states a direction {100 * len(st) / n:.1f} %; of those it matches the path's"
+    f" first 1.5 m {100 * np.mean([r['stated_matches_path'] for r in st]):.1f} %"
+)
+print(
+    f"path passes a door {f('door_on_path'):.1f} %; rooms per scene median"
+    f" {np.median([r['rooms'] for r in rows]):.0f}; geodesic median {np.median([r['geodesic_m'] for r in rows]):.1f} m"
+)
 print(json.dumps(rows[:3]))
