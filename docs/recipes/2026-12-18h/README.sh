@@ -42,3 +42,8 @@ $PY docs/recipes/2026-12-18g/merge.py $R/val_vln_seek_detect_2026-12-18h_fresh83
 $PY docs/recipes/2026-12-18g/merge.py $R/val_vln_seek_detect_nostop_2026-12-18h_fresh8300.json $D/sd_nostop_8300.json $D/sd_nostop_8340.json
 $PY $P $R/val_vln_vlm_2026-12-18h_fresh8300.json $R/val_vln_seek_detect_2026-12-18h_fresh8300.json
 $PY $P $R/val_vln_seek_hint_2026-12-18h_fresh8300.json $R/val_vln_seek_detect_2026-12-18h_fresh8300.json
+# 5. four detections in a row instead of two to place the target, 40 more fresh val episodes
+$PY docs/recipes/2026-12-18h/vln_seek_detect.py $D/det.pt 40 8400 $R/val_vln_seek_detect_streak2_2026-12-18h_fresh8400.json val stop 2 &
+$PY docs/recipes/2026-12-18h/vln_seek_detect.py $D/det.pt 40 8400 $R/val_vln_seek_detect_streak4_2026-12-18h_fresh8400.json val stop 4
+wait
+$PY $P $R/val_vln_seek_detect_streak2_2026-12-18h_fresh8400.json $R/val_vln_seek_detect_streak4_2026-12-18h_fresh8400.json

@@ -1,4 +1,4 @@
-"""python docs/recipes/2026-12-18h/vln_seek_detect.py DET.pt N OFFSET OUT [SPLIT [nostop]]
+"""python docs/recipes/2026-12-18h/vln_seek_detect.py DET.pt N OFFSET OUT [SPLIT [nostop|stop [STREAK]]]
 
 `vln_seek_bound.py seek_hint` with the privileged perception replaced by the learned detector of
 `target_detector.py` (DET.pt: its weights). No VLM and no privileged state but the query: the
@@ -13,7 +13,8 @@ names; a VLM must read it from the instruction). A diagnostic, not a shipped met
 * Within 1 m of the estimate: stop if the target was detected in the last 1 s; otherwise the
   estimate is dropped and the search goes on. With `nostop` the robot never stops (the
   episode ends by its time budget, a success if it ends within the success radius): this
-  separates wrong stops from wrong searches.
+  separates wrong stops from wrong searches. STREAK (default 2): detections in a row that place
+  the target.
 """
 
 import importlib.util
@@ -48,6 +49,7 @@ STATED_RAD = {"ahead": 0.0, "left": math.pi / 2, "right": -math.pi / 2, "behind"
 SIDE_RAD = {1: math.radians(30), 2: 0.0, 3: math.radians(-30)}
 SIDE_COLS = {1: slice(0, 21), 2: slice(21, 43), 3: slice(43, 64)}
 ARRIVE_M, RECENT_S = 1.0, 1.0
+STREAK = 2  # detections in a row that place the target (argument 7)
 
 
 def query(label: str) -> tuple[torch.Tensor, torch.Tensor]:
@@ -75,7 +77,7 @@ def run(spec, planner, det, stop=True):  # type: ignore[no-untyped-def]
             with torch.inference_mode():
                 cls = int(det(td.tensor(obs.rgb[None], depth[None]), color, name).argmax(-1))
             streak = streak + 1 if cls > 0 else 0
-            if streak >= 2:
+            if streak >= STREAK:
                 rng_m = float(np.median(np.clip(depth[24:40, SIDE_COLS[cls]], 0.1, 5.0)))
                 a = float(world.pose[2]) + SIDE_RAD[cls]
                 est = world.pose[:2] + rng_m * np.array([math.cos(a), math.sin(a)])
@@ -107,6 +109,7 @@ if __name__ == "__main__":
     det_path, n, off, out = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
     split = sys.argv[5] if len(sys.argv) > 5 else "val"
     stop = not (len(sys.argv) > 6 and sys.argv[6] == "nostop")
+    STREAK = int(sys.argv[7]) if len(sys.argv) > 7 else 2
     det = td.Detector()
     det.load_state_dict(torch.load(det_path))
     det.eval()
