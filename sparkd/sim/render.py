@@ -29,6 +29,8 @@ PED_CLOTHES = np.array(
     dtype=np.float32,
 )
 HEAD_FRACTION = 0.15  # top of a pedestrian drawn in skin colour
+# surface ids of `render_with_ids` besides scene object indices (>= 0)
+WALL_ID, PEDESTRIAN_ID, BACKGROUND_ID = -1, -2, -3
 
 
 class SceneRenderer:
@@ -41,6 +43,7 @@ class SceneRenderer:
         self.depth_min, self.depth_max = s.depth_min, s.depth_max
         ox, oy = scene.origin
         rows = []  # (axis 0: x=const / 1: y=const, at, lo, hi, normal sign, zmin, zmax, r, g, b, wall)
+        objs = []  # per edge: the scene object index of its box, or WALL_ID
         for b in scene.boxes:
             wall = float(b.obj < 0 and b.zmax >= s.ceiling_height - 1e-6)
             x0, x1, y0, y1 = b.xmin + ox, b.xmax + ox, b.ymin + oy, b.ymax + oy
@@ -51,12 +54,14 @@ class SceneRenderer:
                 (1, y1, x0, x1, 1),
             ):
                 rows.append((axis, at, lo, hi, n, b.zmin, b.zmax, *b.rgb, wall))
+                objs.append(b.obj if b.obj >= 0 else WALL_ID)
         e = np.array(rows, dtype=np.float32).reshape(-1, 11)
         self._axis = e[:, 0].astype(bool)  # True: y = const edge
         self._at, self._lo, self._hi, self._n = e[:, 1], e[:, 2], e[:, 3], e[:, 4]
         self._zmin, self._zmax = e[:, 5], e[:, 6]
         self._rgb = e[:, 7:10]
         self._wall = e[:, 10].astype(bool)
+        self._obj = np.array(objs, dtype=np.int16)
         self._face_shade = np.where(self._axis, 0.86, 1.0).astype(np.float32)
         self._rays: dict[tuple[int, int, float], tuple[np.ndarray, np.ndarray, float]] = {}
 
@@ -81,6 +86,35 @@ class SceneRenderer:
         fov_deg: float = 90.0,
     ) -> tuple[np.ndarray, np.ndarray]:
         """rgb uint8 (h, w, 3), depth float32 (h, w) seen from pose (x, y, yaw)."""
+        rgb, depth, _ = self._cast(pose, peds_xy, ped_radius, width, height, fov_deg, False)
+        return rgb, depth
+
+    def render_with_ids(
+        self,
+        pose: np.ndarray,
+        peds_xy: np.ndarray | None,
+        ped_radius: float,
+        width: int,
+        height: int,
+        fov_deg: float = 90.0,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """`render` plus int16 (h, w) ids of the visible surface per pixel: the scene object index
+        (>= 0, `scene.objects`), `WALL_ID`, `PEDESTRIAN_ID` or `BACKGROUND_ID` (floor, ceiling).
+        The privileged ground truth of what the camera shows; the rgb and depth are identical."""
+        rgb, depth, ids = self._cast(pose, peds_xy, ped_radius, width, height, fov_deg, True)
+        assert ids is not None
+        return rgb, depth, ids
+
+    def _cast(
+        self,
+        pose: np.ndarray,
+        peds_xy: np.ndarray | None,
+        ped_radius: float,
+        width: int,
+        height: int,
+        fov_deg: float,
+        want_ids: bool,
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
         u, dv, f = self._ray_table(width, height, fov_deg)
         x, y, yaw = (float(v) for v in pose)
         c, s = np.float32(np.cos(yaw)), np.float32(np.sin(yaw))
@@ -131,8 +165,9 @@ class SceneRenderer:
             zmax = np.concatenate([zmax, np.full_like(tp, ph)], axis=1)
             split = np.concatenate([split, np.full_like(tp, ph * (1 - HEAD_FRACTION))], axis=1)
             wall = np.concatenate([self._wall, np.zeros(len(peds), bool)])
+            obj = np.concatenate([self._obj, np.full(len(peds), PEDESTRIAN_ID, np.int16)])
         else:
-            wall = self._wall
+            wall, obj = self._wall, self._obj
         cols = np.arange(width)
         # --- background: floor / ceiling planes
         with np.errstate(divide="ignore"):
@@ -142,6 +177,7 @@ class SceneRenderer:
             img * (0.8 + 0.2 * np.exp(-plane / 4.0))[:, None, None], (height, width, 3)
         ).copy()
         depth = np.broadcast_to(plane[:, None], (height, width)).astype(np.float32)
+        ids = np.full((height, width), BACKGROUND_ID, np.int16) if want_ids else None
         # --- nearest wall, then up to LAYERS nearer low surfaces, painted far to near
         tw_all = np.where(wall, t, np.inf)
         iw = np.argmin(tw_all, axis=1)
@@ -168,8 +204,10 @@ class SceneRenderer:
             img = np.where(mask[..., None], col[None], img)
             img = np.where(head[..., None], SKIN_RGB * shade[cols, idx][None, :, None], img)
             depth = np.where(mask, tk[None, :], depth)
+            if ids is not None:
+                ids = np.where(mask, obj[idx][None, :], ids)
         depth = np.clip(depth, self.depth_min, self.depth_max).astype(np.float32)
-        return np.clip(img, 0, 255).astype(np.uint8), depth
+        return np.clip(img, 0, 255).astype(np.uint8), depth, ids
 
 
 def render_rgbd(

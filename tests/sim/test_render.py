@@ -121,3 +121,25 @@ def test_axis_aligned_centre_ray_missing_a_pedestrian_is_finite() -> None:
             scene, np.array([0.0, 0.0, yaw]), np.array([[1.0, 2.0]]), 0.3, 65, 33
         )
         assert np.isfinite(depth).all() and rgb.shape == (33, 65, 3)
+
+
+def test_surface_ids_match_the_painted_pixels() -> None:
+    from sparkd.sim.render import BACKGROUND_ID, PEDESTRIAN_ID, WALL_ID
+
+    red = PALETTE["red"]
+    desk = Box(1.5, -0.5, 2.1, 0.5, 0.0, 0.75, red, obj=0)
+    s = _scene([WALL, desk])
+    pose, peds = np.array([0.0, 0.0, 0.0]), np.array([[1.0, 0.9]])
+    rgb0, d0 = render_rgbd(s, pose, peds, 0.3, W, H)
+    rgb, d, ids = s.renderer().render_with_ids(pose, peds, 0.3, W, H)
+    assert np.array_equal(rgb, rgb0) and np.array_equal(d, d0)  # the same image
+    assert ids.shape == (H, W) and ids.dtype == np.int16
+    c, f = W // 2, _f()
+    assert ids[int(H / 2 + 0.6 * f / 1.5), c] == 0  # the desk's front face
+    assert ids[H // 2 - 1, c] == WALL_ID  # above the desk: the wall
+    assert ids[H - 1, c] == BACKGROUND_ID and ids[0, c] == BACKGROUND_ID  # floor, ceiling
+    assert (ids == PEDESTRIAN_ID).sum() > 50  # the person on the left
+    assert set(np.unique(ids[:, : W // 4]).tolist()) >= {PEDESTRIAN_ID}
+    # every desk pixel is red under shading
+    desk_rgb = rgb[ids == 0].astype(np.float64)
+    assert len(desk_rgb) > 20 and np.all(desk_rgb[:, 0] > 2 * desk_rgb[:, 1:].max(axis=1))
