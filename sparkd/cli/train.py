@@ -60,6 +60,15 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         "(docs/models.md, session of 2026-12-18 15:15 UTC)",
     )
     p.add_argument(
+        "--visibility",
+        choices=("geometric", "pixels"),
+        default="geometric",
+        help="data stage: what 'target visible' means in the VLN reasoning answers: the "
+        "geometric test of the shipped data (centre in the camera cone, < 5 m, line of sight) "
+        "or what the frame shows (>= 6 target pixels at any distance; docs/models.md, session "
+        "of 2026-12-21)",
+    )
+    p.add_argument(
         "--width",
         type=int,
         default=64,
@@ -87,7 +96,7 @@ def _data(args: argparse.Namespace) -> dict[str, Any]:
                 n,
                 Path(args.data_dir) / f"train_{task}.npz",
                 workers=args.workers,
-                settings=DataSettings(seed=args.seed),
+                settings=DataSettings(seed=args.seed, visibility=args.visibility),
                 progress=bar.update,
             )
     return out

@@ -31,6 +31,8 @@ REPLAN_EVERY = 5  # ticks (0.25 s)
 N_CRITIC = 16  # critic candidates per sample
 AT_GOAL_M = 1.0  # "stop" once this close (geodesic) to the goal
 ALLOWED_SPLITS = ("train", "val")
+VISIBILITY = ("geometric", "pixels")
+VISIBLE_MIN_PX = 6  # pixels of a 64×64 frame that make the target "visible" (visibility=pixels)
 
 
 @dataclass(frozen=True)
@@ -47,6 +49,15 @@ class DataSettings:
     # share of pedestrians that do not see the robot in these rollouts (None: the world's own,
     # 0.15); raised, it makes walkers closing in on the robot, and the expert's escapes, common
     distracted_share: float | None = None
+    # what "the target is visible" means in the reasoning answer: "geometric" (its centre inside
+    # the camera cone, < 5 m, line of sight on the occupancy grid; the shipped checkpoints'
+    # data) or "pixels" (at least `VISIBLE_MIN_PX` of the frame show it, at any distance, as the
+    # camera does: `SceneRenderer.render_with_ids`)
+    visibility: str = "geometric"
+
+    def __post_init__(self) -> None:
+        if self.visibility not in VISIBILITY:
+            raise ValueError(f"visibility must be one of {VISIBILITY}, got {self.visibility!r}")
 
 
 # --- trajectory perturbations (critic negatives and DAgger noise) -------------------------------
@@ -153,12 +164,42 @@ def _bearing(pose: np.ndarray, xy: np.ndarray) -> float:
     return (a + math.pi) % (2 * math.pi) - math.pi
 
 
-def reasoning_labels(world: Any, target: Any | None, half_fov: float) -> ReasoningLabels:
+def target_pixels(world: Any, target: Any) -> np.ndarray:
+    """Bool (h, w) mask of the pixels of the current frame that show `target` (one of
+    `world.scene.objects`), occlusion by walls, furniture and pedestrians included."""
+    sim = world.settings.sim
+    _, _, ids = world.scene.renderer().render_with_ids(
+        world.robot.pose,
+        world.crowd.positions,
+        world.crowd.settings.radius,
+        sim.image_width,
+        sim.image_height,
+        fov_deg=sim.fov_deg,
+    )
+    index = next(i for i, o in enumerate(world.scene.objects) if o is target)
+    return np.asarray(ids == index)
+
+
+def pixel_bearing(mask: np.ndarray, fov_deg: float) -> float:
+    """Bearing (rad, > 0 left) of the mean column of a non-empty pixel mask."""
+    w = mask.shape[1]
+    f = (w / 2) / math.tan(math.radians(fov_deg) / 2)
+    col = float(np.nonzero(mask)[1].mean()) + 0.5
+    return math.atan((w / 2 - col) / f)
+
+
+def reasoning_labels(
+    world: Any, target: Any | None, half_fov: float, visibility: str = "geometric"
+) -> ReasoningLabels:
     pose = world.pose
     geo = float(world.geodesic_from(pose[:2]))
     ahead = _descend(world, pose[:2])
     target_bearing = None
-    if target is not None:
+    if target is not None and visibility == "pixels":
+        mask = target_pixels(world, target)
+        if int(mask.sum()) >= VISIBLE_MIN_PX:
+            target_bearing = pixel_bearing(mask, world.settings.sim.fov_deg)
+    elif target is not None:
         b = _bearing(pose, target.center)
         dist = float(target.distance_to(pose[:2]))
         if abs(b) < half_fov and dist < 5.0:
@@ -278,7 +319,9 @@ def rollout(spec: Any, settings: DataSettings, episode_index: int) -> dict[str, 
                 rec["value"].append(values)
                 rec["t"].append(tick)
                 rec["answer"].append(
-                    reasoning_labels(world, target, half_fov).answer() if spec.task == "vln" else ""
+                    reasoning_labels(world, target, half_fov, settings.visibility).answer()
+                    if spec.task == "vln"
+                    else ""
                 )
         world.step(executed)
         tick += 1
