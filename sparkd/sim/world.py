@@ -246,19 +246,24 @@ class World:
         return self.observe()
 
     def observe(self) -> Observation:
-        from sparkd.sim.render import render_rgbd
+        rgb, depth = self.scene.renderer().render(*self._camera())
+        return Observation(rgb, depth, self.robot.pose.copy(), self.time)
 
+    def surface_ids(self) -> np.ndarray:
+        """Privileged: per pixel of the current frame, the id of the surface the camera sees
+        (`SceneRenderer.render_with_ids`: scene object index, wall, pedestrian, background)."""
+        return self.scene.renderer().render_with_ids(*self._camera())[2]
+
+    def _camera(self) -> tuple[np.ndarray, np.ndarray, float, int, int, float]:
         sim = self.settings.sim
-        rgb, depth = render_rgbd(
-            self.scene,
+        return (
             self.robot.pose,
             self.crowd.positions,
             self.crowd.settings.radius,
             sim.image_width,
             sim.image_height,
-            fov_deg=sim.fov_deg,
+            sim.fov_deg,
         )
-        return Observation(rgb, depth, self.robot.pose.copy(), self.time)
 
     def stop(self) -> None:
         if not self.done:

@@ -167,17 +167,8 @@ def _bearing(pose: np.ndarray, xy: np.ndarray) -> float:
 def target_pixels(world: Any, target: Any) -> np.ndarray:
     """Bool (h, w) mask of the pixels of the current frame that show `target` (one of
     `world.scene.objects`), occlusion by walls, furniture and pedestrians included."""
-    sim = world.settings.sim
-    _, _, ids = world.scene.renderer().render_with_ids(
-        world.robot.pose,
-        world.crowd.positions,
-        world.crowd.settings.radius,
-        sim.image_width,
-        sim.image_height,
-        fov_deg=sim.fov_deg,
-    )
     index = next(i for i, o in enumerate(world.scene.objects) if o is target)
-    return np.asarray(ids == index)
+    return np.asarray(world.surface_ids() == index)
 
 
 def pixel_bearing(mask: np.ndarray, fov_deg: float) -> float:

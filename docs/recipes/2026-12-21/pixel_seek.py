@@ -44,12 +44,7 @@ ARRIVE_M = 1.0
 
 
 def target_pixels(world, index: int) -> int:  # type: ignore[no-untyped-def]
-    sim = world.settings.sim
-    _, _, ids = world.scene.renderer().render_with_ids(
-        world.robot.pose, world.crowd.positions, world.crowd.settings.radius,
-        sim.image_width, sim.image_height, fov_deg=sim.fov_deg,
-    )  # fmt: skip
-    return int((ids == index).sum())
+    return int((world.surface_ids() == index).sum())
 
 
 def geo_test(world, target, half_fov: float) -> tuple[bool, float, float, bool]:  # type: ignore[no-untyped-def]
