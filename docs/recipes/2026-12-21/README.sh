@@ -57,3 +57,13 @@ $PY docs/recipes/2026-12-21/vlm_pixels.py data/pix/vln_px.npz $D/vlm_px 1500 5e-
 $PY docs/recipes/2026-12-21/vlm_perception.py "" data/pix/val_pixels.npz 100000 data/pix/val_geometric.npz $D/perc_shipped.json
 $PY docs/recipes/2026-12-21/vlm_perception.py $D/vlm_px data/pix/val_pixels.npz 100000 data/pix/val_geometric.npz $D/perc_px.json
 $PY docs/recipes/2026-12-21/perception_paired.py $D/perc_shipped.json $D/perc_px.json
+# 4. its bridge (the shipped recipe: own greedy answers, frozen shipped planner, from the shipped
+#    bridge), and `stream` with both on the 80 fresh val episodes of 1-2
+C=docs/results/candidates_2026-12-21
+$PY docs/recipes/2026-12-21/bridge_px.py $C/vlm_px data/pix/vln_px.npz $D/bpx 700
+for o in 8500 8540; do
+  $PY docs/recipes/2026-12-18g/vln_reasoner_bound.py vlm 40 $o $D/vpx_$o.json $D/bpx/bridge $C/vlm_px &
+done
+wait
+$PY $M $D/vpx_80.json $D/vpx_8500.json $D/vpx_8540.json
+$PY $P $D/vlm_80.json $D/vpx_80.json
