@@ -1,4 +1,4 @@
-"""python docs/recipes/2026-12-21/pixel_detector.py gen SPLIT SCENES POSES OUT.npz [OFFSET]
+"""python docs/recipes/2026-12-21/pixel_detector.py gen SPLIT SCENES POSES OUT.npz [OFFSET [hard]]
    python docs/recipes/2026-12-21/pixel_detector.py train TRAIN.npz HELD.npz STEPS OUT.pt
 
 A target detector supervised by **what the camera shows** (`SceneRenderer.render_with_ids`), not
@@ -10,8 +10,10 @@ episodes of SPLIT (their scene kind and seed), 0–3 pedestrians at random free 
 the 64×64 RGB-D frame of `World.observe`'s camera and the per-pixel object ids. Per pose one
 query (colour + name): half of the time an object that shows ≥ MIN_PX pixels, else a label drawn
 from the scene's objects or the vocabulary (mostly absent: hard negatives of the same name or
-colour). Labels: `vis` (≥ MIN_PX pixels of objects with that label) and `bins`, 16 column bins
-holding ≥ 2 of those pixels.
+colour; with `hard` (added 2026-12-21b), 30 % of the poses instead get a shown object's colour
+with another name or its name with another colour, not shown). Labels: `vis` (≥ MIN_PX pixels of objects with that label), `bins`, 16 column bins
+holding ≥ 2 of those pixels, and (added 2026-12-21b, the same samples) `mask`, those pixels
+(bit-packed, `np.unpackbits(...)[:h*w]`).
 
 `train`: the FiLM CNN of 2026-12-18h with a per-column head: 8 bin logits + 1 "visible" logit
 (BCE), horizontal mirror augmentation. Prints precision / recall of "visible" and bin accuracy on
@@ -20,6 +22,7 @@ HELD (a different split's scenes). A diagnostic toward the VLM's perception, not
 
 import sys
 import time
+import zlib
 
 import numpy as np
 import torch
@@ -39,10 +42,10 @@ OUT_BINS = 8  # column bins of the detector's head (pairs of label bins)
 PED_RADIUS = 0.3
 
 
-def gen(split: str, scenes: int, poses: int, out: str, offset: int = 0) -> None:
+def gen(split: str, scenes: int, poses: int, out: str, offset: int = 0, hard: bool = False) -> None:
     sim = SimSettings()
-    rng = np.random.default_rng([17, offset, scenes, poses, hash(split) % 1000])
-    rgbs, depths, qc, qn, vis, bins, npx = [], [], [], [], [], [], []
+    rng = np.random.default_rng([17, offset, scenes, poses, zlib.crc32(split.encode()) % 1000])
+    rgbs, depths, qc, qn, vis, bins, npx, masks = [], [], [], [], [], [], [], []
     t0 = time.monotonic()
     done = set()
     for k, spec in enumerate(make_episodes("vln", split, scenes, seed_offset=offset)):
@@ -70,6 +73,11 @@ def gen(split: str, scenes: int, poses: int, out: str, offset: int = 0) -> None:
             r = rng.random()
             if shown and r < 0.5:
                 label = sorted(shown)[int(rng.integers(len(shown)))]
+            elif hard and shown and r < 0.8:  # a shown object's colour or name, not shown
+                c0, n0 = sorted(shown)[int(rng.integers(len(shown)))].split()
+                near_miss = [f"{c0} {x}" for x in NAMES if x != n0] + [f"{x} {n0}" for x in COLORS if x != c0]
+                near_miss = [q for q in near_miss if q not in shown]
+                label = near_miss[int(rng.integers(len(near_miss)))]
             elif r < 0.8:
                 label = labels[int(rng.integers(len(labels)))]
             else:  # a vocabulary label (often not in the scene)
@@ -86,11 +94,12 @@ def gen(split: str, scenes: int, poses: int, out: str, offset: int = 0) -> None:
             npx.append(int(mask.sum()))
             vis.append(int(mask.sum()) >= MIN_PX)
             bins.append(mask.reshape(ids.shape[0], BINS, -1).sum(axis=(0, 2)) >= 2)
+            masks.append(np.packbits(mask))  # the target's pixels (2026-12-21b `mask_detector`)
         if k % 20 == 0:
             print(f"scene {k}/{scenes}: {len(vis)} samples, {np.mean(vis):.2f} visible "
                   f"({time.monotonic() - t0:.0f} s)", flush=True)  # fmt: skip
     np.savez_compressed(out, rgb=np.stack(rgbs), depth=np.stack(depths), color=np.array(qc),
-                        name=np.array(qn), vis=np.array(vis), bins=np.stack(bins), px=np.array(npx))  # fmt: skip
+                        name=np.array(qn), vis=np.array(vis), bins=np.stack(bins), px=np.array(npx), mask=np.stack(masks))  # fmt: skip
     print(f"{out}: {len(vis)} samples, {np.mean(vis):.3f} visible, {time.monotonic() - t0:.0f} s")
 
 
@@ -213,6 +222,7 @@ if __name__ == "__main__":
             int(sys.argv[4]),
             sys.argv[5],
             int(sys.argv[6]) if len(sys.argv) > 6 else 0,
+            len(sys.argv) > 7 and sys.argv[7] == "hard",
         )
     elif sys.argv[1] == "train":
         train(sys.argv[2], sys.argv[3], int(sys.argv[4]), sys.argv[5])
