@@ -27,3 +27,13 @@ $PY docs/recipes/2026-12-21b/mask_detector.py $D/train.npz,$D/train_hard.npz $D/
 $PY docs/recipes/2026-12-21b/fp_check.py $D/held_val.npz,$D/held_hard.npz $D/mask_det.pt $D/mask_det_hard.pt
 for o in 8700 8740; do $PY docs/recipes/2026-12-21b/mask_seek.py $D/mask_det_hard.pt 40 $o $D/msh_$o.json & done; wait
 $PY docs/recipes/2026-12-21b/paired.py $D/ms_8700.json,$D/ms_8740.json $D/msh_8700.json,$D/msh_8740.json
+# what the frames at wrong stops show (item 3 of docs/models.md's 2026-12-21 13:59 section)
+$PY docs/recipes/2026-12-21b/stop_frames.py $D/mask_det.pt 8702 8710 8713 8740 8700 8718 8526
+# 4. DAgger for the detector: frames the closed loop itself visits on 50 train episodes
+#    (driven by the block detector), labelled by pixels, with one near-miss query per frame
+for o in 0 25; do $PY docs/recipes/2026-12-21b/onpolicy_frames.py $D/mask_det.pt 25 $o $D/op_$o.npz & done; wait
+$PY docs/recipes/2026-12-21b/fp_check.py $D/op_0.npz,$D/op_25.npz $D/mask_det.pt
+O=$D/op_0.npz,$D/op_25.npz
+THREADS=2 $PY docs/recipes/2026-12-21b/mask_detector.py $D/train.npz,$O,$O,$O,$O,$O $D/held_val.npz 800 $D/mask_det_op.pt $D/mask_det.pt
+for o in 8700 8740; do $PY docs/recipes/2026-12-21b/mask_seek.py $D/mask_det_op.pt 40 $o $D/mso_$o.json & done; wait
+$PY docs/recipes/2026-12-21b/paired.py $D/ms_8700.json,$D/ms_8740.json $D/mso_8700.json,$D/mso_8740.json
