@@ -163,8 +163,6 @@ def main() -> int:
     def first_token() -> None:
         next(iter(vlm.generate(frames, instr, max_tokens=1)))
 
-    res["vlm prefill (+1st token)"] = timeit(first_token, max(10, args.repeats // 3))
-
     def decode(streaming: bool) -> Callable[[], None]:
         def f() -> None:
             vlm.streaming = streaming
@@ -173,12 +171,21 @@ def main() -> int:
 
         return f
 
-    for on in (True, False):
-        r = timeit(decode(on), max(10, args.repeats // 3))
+    # prefill, on and off in alternating blocks: timed one after the other, a drifting shared
+    # host made the ratio swing by ±0.1 between runs (0.88 and 1.00 at 15:59 on 2026-12-21)
+    timed = interleaved(
+        {"prefill": first_token, "on": decode(True), "off": decode(False)},
+        max(30, args.repeats),
+        block=5,
+    )
+    for r in timed.values():
+        del r["vs_first_p50"]
+    res["vlm prefill (+1st token)"] = timed.pop("prefill")
+    for tag, r in timed.items():
         per_tok = (r["p50_ms"] - res["vlm prefill (+1st token)"]["p50_ms"]) / (k_gen - 1)
         r["per_token_ms"] = per_tok
         r["tokens_per_s"] = 1e3 / max(per_tok, 1e-6)
-        res[f"vlm decode {k_gen} tok, streaming {'on' if on else 'off'}"] = r
+        res[f"vlm decode {k_gen} tok, streaming {tag}"] = r
     vlm.streaming = True
     on = res[f"vlm decode {k_gen} tok, streaming on"]["tokens_per_s"]
     off = res[f"vlm decode {k_gen} tok, streaming off"]["tokens_per_s"]
