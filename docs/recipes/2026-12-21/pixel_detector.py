@@ -12,8 +12,9 @@ query (colour + name): half of the time an object that shows ≥ MIN_PX pixels, 
 from the scene's objects or the vocabulary (mostly absent: hard negatives of the same name or
 colour; with `hard` (added 2026-12-21b), 30 % of the poses instead get a shown object's colour
 with another name or its name with another colour, not shown). Labels: `vis` (≥ MIN_PX pixels of objects with that label), `bins`, 16 column bins
-holding ≥ 2 of those pixels, and (added 2026-12-21b, the same samples) `mask`, those pixels
-(bit-packed, `np.unpackbits(...)[:h*w]`).
+holding ≥ 2 of those pixels, and (added 2026-12-21b) `mask`, those pixels (bit-packed,
+`np.unpackbits(...)[:h*w]`). Until 2026-12-21b the rng was seeded with Python's per-process
+`hash(split)`, so the 2026-12-21 poses cannot be drawn again; it is `zlib.crc32` now.
 
 `train`: the FiLM CNN of 2026-12-18h with a per-column head: 8 bin logits + 1 "visible" logit
 (BCE), horizontal mirror augmentation. Prints precision / recall of "visible" and bin accuracy on
