@@ -133,10 +133,11 @@ class PixelDetector(nn.Module):
         return vis, bins
 
 
-def load_detector(path: str) -> PixelDetector:
+def load_detector(path: str, cls: type = PixelDetector):  # type: ignore[no-untyped-def]
     """Weights from `train`'s OUT (.pt) or the committed .safetensors
-    (docs/results/candidates_2026-12-21/pixel_detector), in eval mode."""
-    net = PixelDetector()
+    (docs/results/candidates_2026-12-21/pixel_detector), in eval mode; `cls` a subclass with its
+    own heads (2026-12-21b `MaskDetector`)."""
+    net = cls()
     if path.endswith(".safetensors"):
         from safetensors.torch import load_file
 

@@ -65,14 +65,7 @@ class MaskDetector(pd.PixelDetector):
 
 
 def load_mask_detector(path: str) -> MaskDetector:
-    net = MaskDetector()
-    if path.endswith(".safetensors"):
-        from safetensors.torch import load_file
-
-        net.load_state_dict(load_file(path))
-    else:
-        net.load_state_dict(torch.load(path, weights_only=True))
-    return net.eval()
+    return pd.load_detector(path, MaskDetector)  # type: ignore[no-any-return]
 
 
 def block_labels(mask_bits: np.ndarray, h: int = 64, w: int = 64) -> np.ndarray:
