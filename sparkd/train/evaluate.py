@@ -142,6 +142,17 @@ def run_pointnav(
     return _result(world)
 
 
+def next_cycle(
+    start: float, n_tokens: int, cycle_s: float, prefill_s: float, token_s: float
+) -> tuple[float, float]:
+    """A reasoner cycle started at `start` that streams `n_tokens` tokens -> (when its last
+    token is out, when the next cycle may start: then, and no sooner than `cycle_s` after
+    `start`). One reasoner decodes one answer at a time, so cycles never overlap: an answer
+    longer than the cycle delays the next one instead of being cut short by it."""
+    end = start + prefill_s + token_s * max(n_tokens - 1, 0)
+    return end, max(start + cycle_s, end)
+
+
 def run_vln(
     spec: Any,
     reasoner: VlmReasoner,
@@ -152,11 +163,15 @@ def run_vln(
     prefill_s: float = 0.15,
     token_s: float = 0.03,
     vlm_stop: bool = True,
+    on_cycle: Callable[[float, str, int], None] | None = None,
 ) -> tuple[EpisodeResult, float]:
     """VLN `stream`; returns the result and the early-vs-full heading agreement of its cycles.
 
-    `vlm_stop`: the episode ends when a cycle's answer says "stop", once its last token is
-    available (the benchmark's rule for every VLM method); False = only the time budget ends it.
+    Cycles run back to back, as the reasoner process runs them (`sparkd.runtime.reasoner`): the
+    next one starts once this one's last token is out and at least `cycle_s` after its start
+    (`next_cycle`). `vlm_stop`: the episode ends when a cycle's answer says "stop", once its last
+    token is available (the benchmark's rule for every VLM method); False = only the time budget
+    ends it. `on_cycle(t, text, n_tokens)`, called at every cycle's start (diagnostics).
     """
     from sparkd.runtime.simulator import says_stop
     from sparkd.sim.world import World
@@ -165,7 +180,7 @@ def run_vln(
     frames: list[np.ndarray] = []
     hidden: list[np.ndarray] = []
     slots: np.ndarray | None = None
-    cycle_t, t = -1e9, 0.0
+    cycle_t, t, next_start = -1e9, 0.0, 0.0
     agree: list[bool] = []
     tick = 0
     traj = None
@@ -174,15 +189,19 @@ def run_vln(
         if t >= stop_at - 1e-9:
             world.stop()
             break
-        if t - cycle_t >= cycle_s - 1e-9:  # new reasoner cycle on the newest frames
+        if t >= next_start - 1e-9:  # new reasoner cycle on the newest frames
             obs = world.observe()
             frames = ([*frames, obs.rgb])[-reasoner.cfg.n_frames :]
             steps = list(reasoner.generate(np.stack(frames), spec.instruction))
             hidden = [s.hidden for s in steps]
+            text = " ".join(s.text for s in steps)
             cycle_t = t
             k_full = len(hidden)
-            if vlm_stop and says_stop(" ".join(s.text for s in steps)):
-                stop_at = t + prefill_s + token_s * (k_full - 1)
+            end, next_start = next_cycle(t, k_full, cycle_s, prefill_s, token_s)
+            if on_cycle is not None:
+                on_cycle(t, text, k_full)
+            if vlm_stop and says_stop(text):
+                stop_at = end
             early = bridge(np.stack(hidden[: max(1, k_full // 4)]))
             full = bridge(np.stack(hidden))
             a = planner.plan(obs.rgb, obs.depth, SlotGoal(early), seed=tick).traj

@@ -1,18 +1,32 @@
-"""The in-process closed loop `run_pointnav`: its per-plan hook sees every plan and can steer;
-the recipes' per-episode files."""
+"""The in-process closed loops: `run_pointnav`'s per-plan hook sees every plan and can steer;
+`run_vln`'s reasoner cycles run back to back as the reasoner process runs them; the recipes'
+per-episode files."""
 
 from __future__ import annotations
 
+import dataclasses
+import itertools
 import json
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from sparkd.models.bridge import LatentBridge
 from sparkd.models.egomap import EgoMapConfig
 from sparkd.models.planner import FlowPlanner, PlanResult
+from sparkd.models.vlm import VlmReasoner
+from sparkd.runtime.simulator import says_stop
 from sparkd.sim.episodes import make_episodes
-from sparkd.train.evaluate import PLAN_EVERY, EpisodeResult, episode_line, run_pointnav, save_rows
+from sparkd.train.evaluate import (
+    PLAN_EVERY,
+    EpisodeResult,
+    episode_line,
+    next_cycle,
+    run_pointnav,
+    run_vln,
+    save_rows,
+)
 
 
 def test_on_plan_sees_every_plan_and_its_trajectory_is_executed() -> None:
@@ -47,3 +61,29 @@ def test_save_rows_writes_the_summary_and_one_row_per_episode(tmp_path: Path) ->
     assert saved["SR"] == 50.0 and saved["Col"] == 50.0 and saved["offset"] == 7
     assert saved["per_ep"] == [[1, 0, 0.61, "stop", 0.0], [0, 1, 3.325, "collision", 0.25]]
     assert episode_line(7, rows[1]) == "7 0 1 3.32 collision 0.2"
+
+
+def test_next_cycle_waits_for_the_last_token_of_a_long_answer() -> None:
+    # 22 tokens at 0.03 s after a 0.15 s prefill end at 0.78 s: past the 0.5 s cycle
+    end, nxt = next_cycle(10.0, 22, 0.5, 0.15, 0.03)
+    assert abs(end - 10.78) < 1e-9 and abs(nxt - 10.78) < 1e-9
+    # a short answer: the cycle period decides
+    end, nxt = next_cycle(10.0, 5, 0.5, 0.15, 0.03)
+    assert abs(end - 10.27) < 1e-9 and abs(nxt - 10.5) < 1e-9
+
+
+def test_run_vln_cycles_never_overlap_and_a_stop_answer_ends_the_episode() -> None:
+    spec = make_episodes("vln", "val", 1)[0]
+    spec = dataclasses.replace(spec, max_steps=120)  # 6 s of sim time
+    reasoner, bridge, planner = VlmReasoner.load(), LatentBridge.load(), FlowPlanner.load()
+    cycles: list[tuple[float, str, int]] = []
+    r, _ = run_vln(spec, reasoner, bridge, planner, on_cycle=lambda *c: cycles.append(c))
+    assert len(cycles) >= 2 or r.end_reason == "stop"
+    for (t0, _, k0), (t1, _, _) in itertools.pairwise(cycles):
+        # the next cycle starts once the answer's last token is out, and ≥ 0.5 s later
+        assert t1 >= max(t0 + 0.5, t0 + 0.15 + 0.03 * (k0 - 1)) - 1e-6
+    stops = [i for i, (_, text, _) in enumerate(cycles) if says_stop(text)]
+    if stops:  # the first "stop" answer is the last cycle: its end ends the episode
+        assert stops[0] == len(cycles) - 1 and r.end_reason == "stop"
+    else:
+        assert r.end_reason in ("timeout", "collision")
