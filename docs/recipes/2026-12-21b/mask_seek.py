@@ -55,6 +55,7 @@ def perceive_blocks(det, rgb, depth, query, ev, pose) -> bool:  # type: ignore[n
         v, _, bl = det(es.pd.tensor(rgb[None], depth[None]), *query)
     p_vis = float(torch.sigmoid(v))
     prob = np.minimum(torch.sigmoid(bl[0]).numpy(), p_vis)  # (16, 16)
+    ev.last = (p_vis, prob)  # what this frame showed (read by 2026-12-21c/seek_stream.py)
     h, w = depth.shape
     g, b = md.GRID, md.BLOCK
     bd = np.median(depth.reshape(g, b, g, b).transpose(0, 2, 1, 3).reshape(g, g, -1), -1)
