@@ -29,7 +29,7 @@ from sparkd.models.checkpoint import (
 from sparkd.models.layers import MLP
 from sparkd.models.reasoning import answer_vocabulary
 from sparkd.models.streamer import HiddenStreamer
-from sparkd.models.tokenizer import WordTokenizer
+from sparkd.models.tokenizer import WordTokenizer, words
 
 KVCache = list[tuple[torch.Tensor, torch.Tensor]]  # per layer (B, nh, T, hd) keys, values
 
@@ -286,14 +286,27 @@ class VlmReasoner:
         self.streamer.enabled = on
 
     def generate(
-        self, frames: np.ndarray, instruction: str, max_tokens: int | None = None
+        self,
+        frames: np.ndarray,
+        instruction: str,
+        max_tokens: int | None = None,
+        say: str | None = None,
     ) -> Iterator[TokenStep]:
         """Greedy decoding with the KV cache; one TokenStep per generated token.
 
         frames: uint8 (F, h, w, 3), oldest first. The last step has final=True (it is <eos>
-        or the max_tokens-th token).
+        or the max_tokens-th token). `say`: teacher forcing, the answer's tokens are this text's
+        (then <eos>) instead of the argmax, so the streamed hidden states are those the VLM has
+        when it says that text (e.g. a perception front-end's answer in the VLM's grammar); a
+        word outside the vocabulary raises ValueError before anything is computed.
         """
         limit = min(max_tokens or self.cfg.max_answer, self.cfg.max_answer)
+        forced: list[int] | None = None
+        if say is not None:
+            forced = [*self.tokenizer.encode(say), self.tokenizer.eos_id]
+            unknown = [w for w in words(say) if w not in self.tokenizer.index]
+            if unknown:
+                raise ValueError(f"words outside the VLM's vocabulary in {say!r}: {unknown}")
         x = frames_tensor(frames, self.cfg.n_frames, self.cfg.image_size)
         prompt = torch.tensor([self.tokenizer.prompt(instruction, self.cfg.max_instr_words)])
         self.streamer.reset()
@@ -301,9 +314,13 @@ class VlmReasoner:
         with torch.inference_mode():
             logits, cache = self.model(x, prompt)
         for k in range(1, limit + 1):
-            tok = int(logits[0, -1].argmax())
+            tok = int(logits[0, -1].argmax()) if forced is None else forced[k - 1]
             hidden = self.streamer.step()[0].numpy() if self.streaming else empty  # (L, D)
-            final = tok == self.tokenizer.eos_id or k == limit
+            final = (
+                tok == self.tokenizer.eos_id
+                or k == limit
+                or (forced is not None and k == len(forced))
+            )
             yield TokenStep(k, tok, self.tokenizer.token_text(tok), hidden, final)
             if final:
                 return

@@ -77,6 +77,39 @@ def test_generate_streams_token_steps(model: TinyVlm) -> None:
     )
 
 
+def test_say_streams_the_hidden_states_of_a_forced_answer(model: TinyVlm) -> None:
+    r = tiny_reasoner(model)
+    frames = np.random.default_rng(1).integers(0, 255, (8, 48, 48, 3), dtype=np.uint8)
+    free = next(iter(r.generate(frames, "walk to the desk")))
+    text = "head right . the next action is stop"
+    steps = list(r.generate(frames, "walk to the desk", say=text))
+    assert [s.text for s in steps] == [*words(text), "<eos>"]
+    assert [s.final for s in steps] == [False] * len(words(text)) + [True]
+    np.testing.assert_array_equal(steps[0].hidden, free.hidden)  # same prompt, same first state
+    # the state at token k depends on the tokens before k only: a text that differs in its
+    # 8th word has the same first 8 states and another 9th
+    other = list(r.generate(frames, "walk to the desk", say="head right . the next action is walk"))
+    for a, b in zip(steps[:8], other[:8], strict=True):
+        np.testing.assert_array_equal(a.hidden, b.hidden)
+    assert not np.allclose(steps[8].hidden, other[8].hidden)
+    # the answer is cut at max_tokens like a free one; unknown words are refused up front
+    assert len(list(r.generate(frames, "walk", max_tokens=3, say=text))) == 3
+    with pytest.raises(ValueError, match="purple"):
+        list(r.generate(frames, "walk", say="head purple"))
+
+
+def test_saying_its_own_answer_reproduces_the_shipped_vlm_stream() -> None:
+    r = VlmReasoner.load()
+    frames = np.random.default_rng(2).integers(0, 255, (8, 64, 64, 3), dtype=np.uint8)
+    instruction = "Walk towards the desk in the office area. Stop next to the desk."
+    own = list(r.generate(frames, instruction))
+    assert own[-1].token_id == r.tokenizer.eos_id  # a whole answer of the grammar
+    said = list(r.generate(frames, instruction, say=r.tokenizer.decode([s.token_id for s in own])))
+    assert [s.token_id for s in said] == [s.token_id for s in own]
+    for a, b in zip(own, said, strict=True):
+        np.testing.assert_array_equal(a.hidden, b.hidden)
+
+
 def test_streaming_off_same_tokens_no_hidden(model: TinyVlm) -> None:
     r = tiny_reasoner(model)
     frames = np.zeros((8, 64, 64, 3), np.uint8)

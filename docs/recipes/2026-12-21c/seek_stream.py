@@ -13,7 +13,8 @@ token is out and at least 0.5 s after this one started) turns that state into an
 the direction of the front-end's waypoint (its "stop" once it would stop), `target visible` from
 the detector (> 0.5, the side of its target blocks), the nearest person-high obstacle column of
 the robot's own depth, the distance to the target estimate, the action. That answer is
-teacher-forced through the shipped VLM, so the bridge gets the hidden states the VLM streams when
+teacher-forced through the shipped VLM (`VlmReasoner.generate(..., say=answer)`; the committed
+results were made with this recipe's own copy of the same loop, checked equal state for state), so the bridge gets the hidden states the VLM streams when
 it says it, token by token, and the flow planner is steered by the slots alone (no point goal).
 The episode ends once a "stop" answer's last token is out. BRIDGE: the bridge checkpoint
 (default: bridge A, `docs/results/candidates_2026-12-18g/bridge`, trained on label answers).
@@ -35,7 +36,7 @@ from sparkd.models.bridge import LatentBridge
 from sparkd.models.egomap import EgoMap, EgoMapConfig
 from sparkd.models.planner import FlowPlanner, SlotGoal
 from sparkd.models.reasoning import ReasoningLabels
-from sparkd.models.vlm import VlmReasoner, frames_tensor
+from sparkd.models.vlm import VlmReasoner
 from sparkd.runtime.simulator import says_stop
 from sparkd.sim.episodes import make_episodes
 from sparkd.sim.instructions import stated_direction
@@ -150,24 +151,6 @@ class Seeker:
         ).answer()  # fmt: skip
 
 
-def forced(reasoner, frames: np.ndarray, instruction: str, text: str) -> list[np.ndarray]:  # type: ignore[no-untyped-def]
-    """Hidden states (one (L, D) per answer token) of `text` teacher-forced through the VLM
-    (as docs/recipes/2026-12-18g/vln_reasoner_bound.py)."""
-    r = reasoner
-    ids = [*r.tokenizer.encode(text), r.tokenizer.eos_id]
-    x = frames_tensor(frames, r.cfg.n_frames, r.cfg.image_size)
-    prompt = torch.tensor([r.tokenizer.prompt(instruction, r.cfg.max_instr_words)])
-    r.streamer.reset()
-    hidden = []
-    with torch.inference_mode():
-        _, cache = r.model(x, prompt)
-        for k, tok in enumerate(ids):
-            hidden.append(r.streamer.step()[0].numpy())
-            if k + 1 < len(ids):
-                _, cache = r.model(None, torch.tensor([[tok]]), cache)
-    return hidden
-
-
 if __name__ == "__main__":
     torch.set_num_threads(1)
     n, off, out = int(sys.argv[1]), int(sys.argv[2]), Path(sys.argv[3])
@@ -199,7 +182,8 @@ if __name__ == "__main__":
                 obs = obs or world.observe()
                 frames = [*frames, obs.rgb][-reasoner.cfg.n_frames :]
                 text = seeker.answer(world, label)
-                hidden = forced(reasoner, np.stack(frames), spec.instruction, text)
+                steps = reasoner.generate(np.stack(frames), spec.instruction, say=text)
+                hidden = [st.hidden for st in steps]
                 cycle_t = t
                 end = t + PREFILL_S + TOKEN_S * (len(hidden) - 1)  # the last token is out
                 next_start = max(t + CYCLE_S, end)
