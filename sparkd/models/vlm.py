@@ -316,11 +316,7 @@ class VlmReasoner:
         for k in range(1, limit + 1):
             tok = int(logits[0, -1].argmax()) if forced is None else forced[k - 1]
             hidden = self.streamer.step()[0].numpy() if self.streaming else empty  # (L, D)
-            final = (
-                tok == self.tokenizer.eos_id
-                or k == limit
-                or (forced is not None and k == len(forced))
-            )
+            final = tok == self.tokenizer.eos_id or k == limit  # a forced answer ends in <eos>
             yield TokenStep(k, tok, self.tokenizer.token_text(tok), hidden, final)
             if final:
                 return
