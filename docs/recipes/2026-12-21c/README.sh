@@ -30,6 +30,15 @@ python docs/recipes/2026-12-21b/paired.py /tmp/ss/stream_8780.json,/tmp/ss/strea
   /tmp/ss/overlap_8780.json,/tmp/ss/overlap_8820.json /tmp/ss/seek_8780.json,/tmp/ss/seek_8820.json \
   /tmp/ss/seekship_8780.json,/tmp/ss/seekship_8820.json /tmp/ss/mask_8780.json,/tmp/ss/mask_8820.json
 
+#    80 more fresh val episodes, 8860..8939, for the front-end through the slots against `stream`
+python docs/recipes/2026-12-21c/seek_stream.py 40 8860 /tmp/ss/seek_8860.json > /tmp/ss/seek_8860.log
+python docs/recipes/2026-12-21c/seek_stream.py 40 8900 /tmp/ss/seek_8900.json > /tmp/ss/seek_8900.log
+python docs/recipes/2026-12-21c/stream_eval.py 40 8860 /tmp/ss/stream_8860.json
+python docs/recipes/2026-12-21c/stream_eval.py 40 8900 /tmp/ss/stream_8900.json
+python docs/recipes/2026-12-21b/paired.py \
+  /tmp/ss/stream_8780.json,/tmp/ss/stream_8820.json,/tmp/ss/stream_8860.json,/tmp/ss/stream_8900.json \
+  /tmp/ss/seek_8780.json,/tmp/ss/seek_8820.json,/tmp/ss/seek_8860.json,/tmp/ss/seek_8900.json
+
 # 3. TEST, once: the shipped `stream` with the fixed run_vln on 200 test episodes (the F3 figure)
 python docs/recipes/2026-12-21c/stream_eval.py 100 0 /tmp/ss/test_stream_0.json test
 python docs/recipes/2026-12-21c/stream_eval.py 100 100 /tmp/ss/test_stream_100.json test
