@@ -42,6 +42,9 @@ reasoner:
   meanpool_checkpoint: null  # the `meanpool` method's bridge, likewise
   device: cpu           # hf only, e.g. cuda
   dtype: float32        # hf only: float32 | float16 | bfloat16
+  front_end: vlm        # vlm: the VLM says its own answer | seek: the detector + search front-end
+                        # says it, teacher-forced through the VLM (embedded only; docs/models.md)
+  detector_checkpoint: null  # seek: null = the shipped target detector
 latency:
   model: zero           # zero | measured | profile:NAME (configs/latency/NAME.yaml)
   scale: 1.0            # multiplies measured costs

@@ -153,6 +153,12 @@ class ReasonerSettings(Section):
     meanpool_checkpoint: Path | None = None  # the `meanpool` method's bridge, likewise
     device: str = "cpu"  # hf: torch device of the model (e.g. "cuda")
     dtype: Literal["float32", "float16", "bfloat16"] = "float32"  # hf: weights' dtype
+    # who says the answer the VLM streams: "vlm", its own decoding; "seek", the perception and
+    # search front-end (`sparkd.models.seeker`: target detector, evidence on the own map,
+    # frontier search), teacher-forced through the VLM, with the bridge trained on such answers
+    # (shipped `bridge_label` unless bridge_checkpoint is set); embedded backend only
+    front_end: Literal["vlm", "seek"] = "vlm"
+    detector_checkpoint: Path | None = None  # seek: None = the shipped target detector
 
     @field_validator("stream_layers")
     @classmethod
@@ -168,6 +174,11 @@ class ReasonerSettings(Section):
                 "backend hf needs model_path (a local transformers model folder) and "
                 "bridge_checkpoint (a bridge trained on its hidden states: "
                 "sparkd train bridge --hf PATH --out DIR)"
+            )
+        if self.front_end == "seek" and self.backend != "embedded":
+            raise ValueError(
+                "front_end seek teacher-forces its answers through the embedded VLM; "
+                "backend hf streams only the model's own answers"
             )
         if self.backend == "embedded" and self.device != "cpu":
             raise ValueError("the embedded VLM runs on the CPU; device is for backend hf")

@@ -342,7 +342,8 @@ def models_in_use() -> dict[str, str]:
     """The models the learned methods' processes load, from the resolved config (file and
     `SPARKD_PLANNER__*` / `SPARKD_REASONER__*` variables). planner: "default", "fast" or
     "checkpoint:PATH"; reasoner: "shipped", or the checkpoints that replace the shipped ones
-    ("vlm:PATH", "hf:PATH", "bridge:PATH", "meanpool:PATH", comma-separated)."""
+    ("vlm:PATH", "hf:PATH", "bridge:PATH", "meanpool:PATH", "front_end:seek", "detector:PATH",
+    comma-separated)."""
     from sparkd.config import resolve_config
 
     cfg = resolve_config()
@@ -354,6 +355,10 @@ def models_in_use() -> dict[str, str]:
         parts.append(f"bridge:{r.bridge_checkpoint}")
     if r.meanpool_checkpoint is not None:
         parts.append(f"meanpool:{r.meanpool_checkpoint}")
+    if r.front_end != "vlm":
+        parts.append(f"front_end:{r.front_end}")
+        if r.detector_checkpoint is not None:
+            parts.append(f"detector:{r.detector_checkpoint}")
     return {
         "planner": f"checkpoint:{p.checkpoint}" if p.checkpoint is not None else p.variant,
         "reasoner": ",".join(parts) or "shipped",

@@ -12,6 +12,7 @@ from __future__ import annotations
 import argparse
 import datetime as _dt
 import json
+import os
 import sys
 from pathlib import Path
 from typing import Any
@@ -37,6 +38,13 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     p.add_argument("--json", action="store_true", help="print summary.json to stdout")
     p.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
     p.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    p.add_argument(
+        "--front-end",
+        choices=("vlm", "seek"),
+        help="who says the reasoner's answer (sets SPARKD_REASONER__FRONT_END for the worker "
+        "processes): vlm, its own decoding (default); seek, the detector + search front-end, "
+        "teacher-forced through the VLM (docs/models.md)",
+    )
     p.set_defaults(func=run)
 
 
@@ -79,6 +87,8 @@ def run(args: argparse.Namespace) -> int:
 
     wall = WallClock()
     t0 = wall.now()
+    if args.front_end is not None:  # read by the config of every worker and of `models_in_use`
+        os.environ["SPARKD_REASONER__FRONT_END"] = args.front_end
     try:
         suite, runs = plan_runs(args)
         date = _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")

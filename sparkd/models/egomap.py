@@ -95,6 +95,11 @@ class EgoMap:
         self._route = None
         self._since_route = 0
 
+    def set_goal(self, goal_xy: np.ndarray) -> None:
+        """Route to `goal_xy` from now on (the map is kept; the route is searched again)."""
+        self._goal = np.asarray(goal_xy, np.float64)
+        self._route = None
+
     @property
     def occupancy(self) -> np.ndarray:
         """bool (H, W): cells the robot has seen occupied (either layer)."""

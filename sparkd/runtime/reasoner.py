@@ -9,6 +9,12 @@ the bridge over H^(1:k) and publishes `bridge/slots` (also written to the shared
 the cycle. `single` only streams tokens (the simulator executes the final text action); `s1`
 needs no reasoner, which then idles.
 
+Front-end (`reasoner.front_end`): "vlm", the VLM decodes its own answer; "seek", the perception
+and search front-end (`sparkd.models.seeker.Seeker`, one per episode) steps on every observation
+(at most 10 Hz) and says each cycle's answer, which the VLM streams teacher-forced; its default
+bridge is the shipped `bridge_label` (trained on such answers). An instruction in which it finds
+no target object is counted (`seek_no_target`) and that episode gets the VLM's own answers.
+
 Backends (`reasoner.backend`): the embedded VLM (shipped, or the checkpoint `model_path`), or a
 `transformers` model from the local folder `model_path` (`sparkd.models.hf.HfReasoner`), whose
 bridge (`bridge_checkpoint`, and `meanpool_checkpoint` for that method) must have been trained
@@ -46,6 +52,7 @@ log = logging.getLogger(__name__)
 
 NAME = "reasoner"
 N_FRAMES = 8
+FOV_DEG = 90.0  # the camera's (`SimSettings.fov_deg`), for the seek front-end's geometry
 
 
 @dataclass
@@ -81,8 +88,23 @@ class Reasoner:
             )
         else:
             self.vlm = VlmReasoner.load(rcfg.get("model_path") or rcfg.get("checkpoint"))
+        self.front_end = str(rcfg.get("front_end", "vlm"))
+        self.detector: Any = None
+        xattn_path = rcfg.get("bridge_checkpoint")
+        if self.front_end == "seek":
+            from sparkd.models.checkpoint import asset_dir
+            from sparkd.models.detector import TargetDetector
+
+            if self.backend != "embedded":
+                raise ValueError("reasoner.front_end seek needs the embedded VLM (backend hf)")
+            self.detector = TargetDetector.load(rcfg.get("detector_checkpoint"))
+            self.fov_deg = float(dict(comp.cfg.get("sim", {})).get("fov_deg", FOV_DEG))
+            xattn_path = xattn_path or str(asset_dir("bridge_label"))
+        self.seeker: Any = None  # the episode's Seeker (front_end seek)
+        self._seeker_episode = ""
+        self.seek_no_target = 0  # episodes whose instruction names no target the seeker knows
         self._bridge_paths = {
-            "xattn": rcfg.get("bridge_checkpoint"),
+            "xattn": xattn_path,
             "meanpool": rcfg.get("meanpool_checkpoint"),
         }
         self._bridges: dict[str, Any] = {}
@@ -151,6 +173,27 @@ class Reasoner:
             self.frames.append(np.asarray(obs.rgb))
         return obs
 
+    def _seek_step(self, obs: Obs, episode_id: str) -> None:
+        """Fold the observation into the episode's seeker (made on its first observation)."""
+        from sparkd.models.detector import QueryError
+        from sparkd.models.seeker import Seeker
+
+        if obs.episode_id != episode_id:
+            return
+        if self._seeker_episode != episode_id:
+            instr = self.instr.latest()
+            if instr is None or instr.episode_id != episode_id:
+                return  # the instruction comes first; wait for it
+            self._seeker_episode = episode_id
+            try:
+                self.seeker = Seeker(instr.text, self.detector, np.asarray(obs.pose), self.fov_deg)
+            except QueryError as e:
+                self.seek_no_target += 1
+                self.seeker = None
+                log.error("episode %s: %s; the VLM answers itself", episode_id, e)
+        if self.seeker is not None:
+            self.seeker.step(obs.pose, obs.rgb, obs.depth, float(obs.stamp))
+
     def release(self, now: float) -> None:
         # Sim clock: put an output on the bus one tick before it is due (consumers keep it
         # until their clock reaches `available`), so it is there before that tick starts —
@@ -183,6 +226,8 @@ class Reasoner:
             self.pending.clear()
             self.next_start = -1e18
         obs = self._collect_frame(now)
+        if obs is not None and self.detector is not None:
+            self._seek_step(obs, ctl.episode_id)
         self.release(now)
         if self.pending or now + 1e-9 < self.next_start:
             return
@@ -207,10 +252,15 @@ class Reasoner:
             self._latency_spec = ctl.latency
         self.next_start = now + self.min_cycle
         self.cycle += 1
-        self.run_cycle(now, ctl.method, instr.text, float(obs.stamp))
+        say = None
+        if self.seeker is not None and self._seeker_episode == ctl.episode_id:
+            say = self.seeker.answer(np.asarray(obs.pose))
+        self.run_cycle(now, ctl.method, instr.text, float(obs.stamp), say)
         self.release(now)  # zero-cost outputs belong to this very tick
 
-    def run_cycle(self, start: float, method: str, text: str, obs_stamp: float) -> None:
+    def run_cycle(
+        self, start: float, method: str, text: str, obs_stamp: float, say: str | None = None
+    ) -> None:
         sim = self.comp.sim is not None
         frames = np.stack(list(self.frames))  # (F, h, w, 3)
         kind = "meanpool" if method == "meanpool" else "xattn"
@@ -228,7 +278,12 @@ class Reasoner:
         t = start
         t_mark = self.wall.now()
         first = True
-        for step in self.vlm.generate(frames, text, self.max_tokens):
+        steps = (
+            self.vlm.generate(frames, text, self.max_tokens)
+            if say is None
+            else self.vlm.generate(frames, text, self.max_tokens, say=say)
+        )
+        for step in steps:
             if self.comp.stop.is_set():
                 return
             measured = self.wall.now() - t_mark
@@ -336,6 +391,7 @@ def main(comp: Component) -> None:
         "obs_barrier_timeouts": float(r.obs.timeouts),
         "outputs_discarded": float(r.discarded),
         "cycles_refused": float(r.cycles_refused),
+        "seek_no_target": float(r.seek_no_target),
     }
     for now in comp.ticks(0.01):
         r.step(now)

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import re
+import string
 from collections import Counter
 from collections.abc import Iterable
 from dataclasses import dataclass
@@ -239,3 +240,30 @@ def vocabulary(texts: Iterable[str]) -> dict[str, dict[str, int]]:
                 if w in lex:
                     out[role][w] += 1
     return {r: dict(c.most_common()) for r, c in out.items()}
+
+
+def _template_regex(template: str) -> re.Pattern[str]:
+    """A template as a regex whose group `obj` is the target ("{obj}" again: the same words)."""
+    out, seen = "", False
+    for lit, slot, _, _ in string.Formatter().parse(template):
+        out += re.escape(lit)
+        if slot == "obj":
+            out += r"(?P=obj)" if seen else r"(?P<obj>[a-z]+(?: [a-z]+)?)"
+            seen = True
+        elif slot is not None:
+            out += r"[A-Za-z ]+?"
+    return re.compile(f"^{out}$")
+
+
+_TEMPLATE_RES = tuple(_template_regex(t) for t, _ in TEMPLATES.values())
+
+
+def target_phrase(text: str) -> str | None:
+    """The target object ("green couch") an instruction names, if it reads as one of the
+    benchmark's templates (inverse of `compose`'s {obj}); None for any other text."""
+    t = " ".join(text.split())
+    for rx in _TEMPLATE_RES:
+        m = rx.match(t)
+        if m is not None:
+            return m.group("obj")
+    return None

@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from sparkd.models.bridge import LatentBridge
+from sparkd.models.detector import TargetDetector
 from sparkd.models.egomap import EgoMap, EgoMapConfig
 from sparkd.models.planner import FlowPlanner, PlanResult, PointGoal, SlotGoal, retime
 from sparkd.models.recovery import RecoveryConfig, StallRecovery
@@ -164,8 +165,13 @@ def run_vln(
     token_s: float = 0.03,
     vlm_stop: bool = True,
     on_cycle: Callable[[float, str, int], None] | None = None,
+    detector: TargetDetector | None = None,
 ) -> tuple[EpisodeResult, float]:
     """VLN `stream`; returns the result and the early-vs-full heading agreement of its cycles.
+
+    `detector`: the seek front-end (`sparkd.models.seeker`) says each cycle's answer, which the
+    VLM streams teacher-forced (`generate(..., say=...)`); the front-end steps on every planner
+    frame. The heading agreement is then not measured (nan).
 
     Cycles run back to back, as the reasoner process runs them (`sparkd.runtime.reasoner`): the
     next one starts once this one's last token is out and at least `cycle_s` after its start
@@ -177,6 +183,11 @@ def run_vln(
     from sparkd.sim.world import World
 
     world = World(spec)
+    seeker = None
+    if detector is not None:
+        from sparkd.models.seeker import Seeker
+
+        seeker = Seeker(spec.instruction, detector, world.pose, float(world.settings.sim.fov_deg))
     frames: list[np.ndarray] = []
     hidden: list[np.ndarray] = []
     slots: np.ndarray | None = None
@@ -189,10 +200,14 @@ def run_vln(
         if t >= stop_at - 1e-9:
             world.stop()
             break
+        if seeker is not None and tick % PLAN_EVERY == 0:
+            o = world.observe()
+            seeker.step(world.pose, o.rgb, o.depth, t)
         if t >= next_start - 1e-9:  # new reasoner cycle on the newest frames
             obs = world.observe()
             frames = ([*frames, obs.rgb])[-reasoner.cfg.n_frames :]
-            steps = list(reasoner.generate(np.stack(frames), spec.instruction))
+            say = seeker.answer(world.pose) if seeker is not None else None
+            steps = list(reasoner.generate(np.stack(frames), spec.instruction, say=say))
             hidden = [s.hidden for s in steps]
             text = " ".join(s.text for s in steps)
             cycle_t = t
@@ -202,11 +217,12 @@ def run_vln(
                 on_cycle(t, text, k_full)
             if vlm_stop and says_stop(text):
                 stop_at = end
-            early = bridge(np.stack(hidden[: max(1, k_full // 4)]))
-            full = bridge(np.stack(hidden))
-            a = planner.plan(obs.rgb, obs.depth, SlotGoal(early), seed=tick).traj
-            b = planner.plan(obs.rgb, obs.depth, SlotGoal(full), seed=tick).traj
-            agree.append(abs(_heading(a) - _heading(b)) < math.radians(30))
+            if seeker is None:  # does the first quarter of the answer carry its heading?
+                early = bridge(np.stack(hidden[: max(1, k_full // 4)]))
+                full = bridge(np.stack(hidden))
+                a = planner.plan(obs.rgb, obs.depth, SlotGoal(early), seed=tick).traj
+                b = planner.plan(obs.rgb, obs.depth, SlotGoal(full), seed=tick).traj
+                agree.append(abs(_heading(a) - _heading(b)) < math.radians(30))
         if tick % PLAN_EVERY == 0:
             k = int((t - cycle_t - prefill_s) / token_s) + 1
             if k >= 1:

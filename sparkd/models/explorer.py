@@ -1,0 +1,107 @@
+"""Frontier exploration on the robot's own map, biased toward a stated direction.
+
+The map (`EgoMap`, from the robot's own depth and pose) knows nothing of the episode's goal. The
+explorer routes to the frontier (known free cell next to unknown space) that is nearest along the
+map, plus `HEAD_WEIGHT_M` metres per radian off the instruction's stated direction when it has
+one. It re-picks every `REPICK_EVERY` calls, and sooner once the frontier is reached or explored;
+with nothing left to explore it turns to look behind. Constants as in the 2026-12-18e recipe
+(`docs/recipes/2026-12-18e/vln_explore.py`), whose measured figures this module reproduces.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy import ndimage
+
+from sparkd.models.egomap import EgoMap, EgoMapConfig
+from sparkd.sim.geodesic import geodesic_field
+
+HEAD_WEIGHT_M = 0.5  # frontier cost: metres of route per radian off the stated direction
+REPICK_EVERY = 30  # calls (3 s at 10 Hz); sooner when the frontier is reached or explored
+MIN_CLUSTER = 3  # frontier cells
+MIN_DIST_M = 1.0  # frontiers nearer than this along the map are not picked
+GOAL_MIN_M = 3.0  # the waypoint is put at least this far along its direction (the planner slows
+# down for a near goal, and a frontier is a place to pass, not to stop at)
+
+
+class Explorer:
+    """Frontier waypoints on the robot's own map (`self.map`, updated by the caller)."""
+
+    def __init__(self, fov_deg: float) -> None:
+        self.map = EgoMap(EgoMapConfig(fov_deg=fov_deg, margin_m=16.0))
+        self.frontier: np.ndarray | None = None
+        self.since = 0
+        self.picks = 0
+
+    def reset(self, xy: np.ndarray) -> None:
+        self.map.reset(xy, xy)
+        self.frontier, self.since = None, 0
+
+    def waypoint(self, pose: np.ndarray, head_world: float | None) -> np.ndarray:
+        """The next world xy to head for from `pose`; `head_world` the stated direction (rad)."""
+        xy = np.asarray(pose[:2], np.float64)
+        self.since += 1
+        if (
+            self.frontier is None
+            or self.since >= REPICK_EVERY
+            or float(np.hypot(*(self.frontier - xy))) < 1.5
+            or self._explored()
+        ):
+            new = self._pick(xy, head_world)
+            self.since = 0
+            if new is None:  # nothing left to explore nearby: turn to look behind
+                self.frontier = None
+                return xy + GOAL_MIN_M * np.array(
+                    [math.cos(pose[2] + 2.0), math.sin(pose[2] + 2.0)]
+                )
+            if self.frontier is None or float(np.hypot(*(new - self.frontier))) > 0.5:
+                self.map.set_goal(new)
+                self.picks += 1
+            self.frontier = new
+        wp = self.map.waypoint(pose)
+        v = wp - xy
+        d = float(np.hypot(*v))
+        return xy + v / d * max(d, GOAL_MIN_M) if d > 1e-6 else wp
+
+    def _explored(self) -> bool:
+        """True when no unknown cell is left within 0.5 m of the current frontier."""
+        assert self.frontier is not None
+        m = self.map
+        r, c, ok = m._cells(self.frontier[None])
+        if not ok[0]:
+            return True
+        k = 5
+        win = np.s_[max(r[0] - k, 0) : r[0] + k + 1, max(c[0] - k, 0) : c[0] + k + 1]
+        return not bool(((m._kept[win] == 0) & (m._fading[win] == 0)).any())
+
+    def _pick(self, xy: np.ndarray, head_world: float | None) -> np.ndarray | None:
+        m = self.map
+        occ = m.occupancy
+        known_free = (m._kept < 0) & ~occ
+        unknown = (m._kept == 0) & (m._fading == 0)
+        front = known_free & ndimage.binary_dilation(unknown)
+        lab, n = ndimage.label(front, structure=np.ones((3, 3)))
+        if n == 0:
+            return None
+        free = m._free(xy, m.cfg.inflate_m, occ)
+        field = geodesic_field(free, m._origin, m.cfg.resolution, xy)
+        best, best_cost = None, math.inf
+        sizes = ndimage.sum(front, lab, np.arange(1, n + 1))
+        for k in np.nonzero(sizes >= MIN_CLUSTER)[0]:
+            cells = lab == k + 1
+            d = np.where(cells, field, np.inf)
+            i = int(np.argmin(d))
+            dist = float(d.flat[i])
+            if not np.isfinite(dist) or dist < MIN_DIST_M:
+                continue
+            r, c = np.unravel_index(i, d.shape)
+            p = m._origin + (np.array([c, r]) + 0.5) * m.cfg.resolution
+            cost = dist
+            if head_world is not None:
+                b = math.atan2(p[1] - xy[1], p[0] - xy[0]) - head_world
+                cost += HEAD_WEIGHT_M * abs((b + math.pi) % (2 * math.pi) - math.pi)
+            if cost < best_cost:
+                best, best_cost = p, cost
+        return best

@@ -1,0 +1,173 @@
+"""The seek front-end: perception and search that say the reasoner's answer.
+
+Per observation (at most every `STEP_S` of clock time) the `Seeker` folds the frame into the
+robot's own map (`Explorer.map`) and into the target evidence (`TargetEvidence`, from the
+`TargetDetector` queried with the target the instruction names), and decides where to go:
+
+* while no cell's evidence reaches `GO`: the frontier search, biased to the instruction's stated
+  direction (`Explorer`);
+* once one does: the own-map route to that estimate (the estimate itself within `DIRECT_M`); the
+  estimate moves only `MOVE_M`, or for `MOVE_GAIN` more evidence;
+* within `ARRIVE_M` of it: "stop" if the detector was sure within the last `RECENT_S`, else the
+  estimate is refuted for the episode and the search goes on.
+
+`answer()` says that state in the embedded VLM's grammar (`ReasoningLabels`): `head` toward the
+waypoint (or "stop"), the target seen or not and on which side, the nearest person-high obstacle
+of the robot's own depth, the distance to the estimate, the action. The reasoner teacher-forces
+it through the VLM (`VlmReasoner.generate(..., say=answer)`), so the planner is steered by the
+slots of the hidden states the VLM streams while saying it: no point goal crosses to the planner.
+
+Nothing privileged: the instruction's text, the robot's own RGB-D and pose. Constants as fixed
+before the first run of the 2026-12-21b/c recipes (`evidence_seek.py`, `seek_stream.py`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from sparkd.models.detector import QueryError, TargetDetector
+from sparkd.models.egomap import EgoMap, EgoMapConfig
+from sparkd.models.evidence import TargetEvidence
+from sparkd.models.explorer import Explorer
+from sparkd.models.reasoning import ReasoningLabels
+from sparkd.sim.instructions import stated_direction, target_phrase
+
+STATED_RAD = {"ahead": 0.0, "left": math.pi / 2, "right": -math.pi / 2, "behind": math.pi}
+STEP_S = 0.1  # the front-end's period (the planner's, 10 Hz)
+GO = 3.0  # log-odds at which the best cell becomes the target estimate
+MOVE_M, MOVE_GAIN = 1.0, 2.0  # the estimate moves this far only for this much more evidence
+ARRIVE_M, RECENT_S = 1.5, 1.0  # the VLN success radius is 3 m
+DIRECT_M = 2.5  # this near the estimate the waypoint is the estimate itself (no route)
+FAR_M = 10.0  # the answer's goal distance while there is no estimate
+
+
+class Seeker:
+    """One episode's front-end: `step` per observation, `answer` per reasoner cycle."""
+
+    def __init__(
+        self, instruction: str, detector: TargetDetector, start_pose: np.ndarray, fov_deg: float
+    ) -> None:
+        phrase = target_phrase(instruction)
+        if phrase is None:
+            raise QueryError(f"no target object found in the instruction {instruction!r}")
+        self.query = detector.query(phrase)
+        self.phrase = phrase
+        self.det = detector
+        pose = np.asarray(start_pose, np.float64)
+        self.explorer = Explorer(fov_deg)
+        self.explorer.reset(pose[:2])
+        self.evidence = TargetEvidence(pose[:2], fov_deg, detector.cfg.pos_weight)
+        d = stated_direction(instruction)
+        self.head = float(pose[2]) + STATED_RAD[d] if d is not None else None
+        self.est: np.ndarray | None = None
+        self.route: EgoMap | None = None
+        self.last_sure = -math.inf
+        self.last_step = -math.inf
+        self.seen = (0.0, np.zeros((detector.cfg.grid, detector.cfg.grid)))  # the last detection
+        self.color_score: dict[str, float] = {}  # summed P(visible) per colour (bare names)
+        self.pose = pose
+        self.wp = pose[:2].copy()
+        self.stop = False
+        self.steps = 0
+        self.refuted = 0
+
+    def step(self, pose: np.ndarray, rgb: np.ndarray, depth: np.ndarray, t: float) -> bool:
+        """Fold one observation in (clock time `t`); False (nothing done) within STEP_S of the
+        last one or after the stop."""
+        if self.stop or t < self.last_step + STEP_S - 1e-6:
+            return False
+        self.last_step, self.steps = t, self.steps + 1
+        pose = self.pose = np.asarray(pose, np.float64)
+        depth = np.asarray(depth, np.float32)
+        self.explorer.map.update(depth, pose, t)
+        det = self.det.detect(rgb, depth, self.query)
+        self.seen = (det.visible, det.blocks)
+        self.color_score[det.color] = self.color_score.get(det.color, 0.0) + det.visible
+        if self.evidence.update(pose, depth, det.visible, det.blocks):
+            self.last_sure = t
+        self._decide(pose, depth, t)
+        return True
+
+    def _decide(self, pose: np.ndarray, depth: np.ndarray, t: float) -> None:
+        ev = self.evidence
+        xy, score = ev.best()
+        est = self.est
+        if (
+            est is not None
+            and ev.at(est) >= GO
+            and (float(np.hypot(*(xy - est))) <= MOVE_M or score < ev.at(est) + MOVE_GAIN)
+        ):
+            xy, score = est, ev.at(est)  # keep the estimate
+        if score >= GO:
+            if self.route is None:
+                self.route = EgoMap(EgoMapConfig())
+                self.route.reset(pose[:2], xy)
+            elif est is not None and float(np.hypot(*(xy - est))) > 1e-6:
+                self.route.set_goal(xy)
+            self.est = est = xy
+        elif self.route is not None:  # the estimate fell below GO (seen again without it)
+            self.est = est = self.route = None
+        if self.route is not None and est is not None:
+            self.route.update(depth, pose, t)
+            if float(np.hypot(*(pose[:2] - est))) < ARRIVE_M:
+                if t - self.last_sure <= RECENT_S:
+                    self.stop = True
+                    return
+                ev.refute(est)
+                self.refuted += 1
+                self.est = est = self.route = None
+        if self.route is None or est is None:
+            wp = self.explorer.waypoint(pose, self.head)
+        elif float(np.hypot(*(pose[:2] - est))) < DIRECT_M:
+            wp = est
+        else:
+            wp = self.route.waypoint(pose)
+        self.wp = np.asarray(wp, np.float64)
+
+    def target_label(self) -> str:
+        """The target as the VLM's grammar names it: colour and name (a bare name gets the colour
+        the detector has seen most)."""
+        if len(self.phrase.split()) == 2:
+            return self.phrase
+        color = max(self.color_score, key=self.color_score.__getitem__, default=None)
+        color = color or self.det.cfg.colors[self.query.colors[0]]
+        return f"{color} {self.phrase}"
+
+    def answer(self, pose: np.ndarray | None = None) -> str:
+        """The front-end's state as an answer of the VLM, seen from `pose` (default: the pose of
+        the last step; a cycle may start between two steps)."""
+        pose = self.pose if pose is None else np.asarray(pose, np.float64)
+        v = self.wp - pose[:2]
+        bearing = math.atan2(v[1], v[0]) - float(pose[2])
+        bearing = (bearing + math.pi) % (2 * math.pi) - math.pi
+        p_vis, prob = self.seen
+        grid = prob.shape[0]
+        target_bearing = None
+        if p_vis > 0.5 and (prob > 0.5).any():
+            cols = np.nonzero((prob > 0.5).any(axis=0))[0]
+            u = (grid / 2 - (cols.mean() + 0.5)) / (grid / 2)  # tan(angle) at a 90° fov
+            target_bearing = math.atan(u)
+        m = self.explorer.map
+        person_b = person_d = None
+        w = len(m.column_depth)
+        if len(m.people_xy):
+            d = np.hypot(*(m.people_xy - pose[:2]).T)
+            j = int(np.argmin(d))
+            person_b = math.atan((w / 2 - (m.people_cols[j] + 0.5)) / (w / 2))
+            person_d = float(d[j])
+        centre = m.column_depth[w // 2 - w // 8 : w // 2 + w // 8] if w else np.array([np.inf])
+        near = float(np.min(centre)) if len(centre) else math.inf
+        free = min(near - 0.3, 1.0) if math.isfinite(near) else 1.0
+        goal = float(np.hypot(*(self.est - pose[:2]))) if self.est is not None else FAR_M
+        return ReasoningLabels(
+            path_bearing=bearing,
+            at_goal=self.stop,
+            target=self.target_label(),
+            target_bearing=target_bearing,
+            person_bearing=person_b,
+            person_dist=person_d,
+            goal_dist=goal,
+            free_m=max(free, 0.0),
+        ).answer()
