@@ -1,7 +1,9 @@
-"""`sparkd train {data,planner,critic,vlm,bridge,distill,all}`: reproduce the shipped checkpoints.
+"""`sparkd train {data,planner,critic,vlm,bridge,distill,detector,all}`: reproduce the shipped
+checkpoints.
 
-Data comes only from the train split (`data`); checkpoints are written to `--out` (default: the
-shipped `sparkd/assets/`), with resumable training state next to them (`--resume`).
+Data comes only from the train split (`data`; the detector stage renders its own frames of train
+scenes, and checks itself on val scenes); checkpoints are written to `--out` (default: the shipped
+`sparkd/assets/`), with resumable training state next to them (`--resume`).
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ from typing import Any
 
 log = logging.getLogger("sparkd.train")
 
-STAGES = ("data", "planner", "critic", "vlm", "bridge", "distill", "all")
+STAGES = ("data", "planner", "critic", "vlm", "bridge", "distill", "detector", "all")
 DEFAULT_STEPS = {
     "planner": 600,
     "critic": 1200,
@@ -23,14 +25,28 @@ DEFAULT_STEPS = {
     "bridge": 1200,
     "bridge_meanpool": 600,
     "distill": 3000,
+    "detector": 1000,
 }
 DEFAULT_EPISODES = {"pointnav": 150, "vln": 250}
+# detector stage: frames of the scenes of train VLN episodes 0..scenes-1, `poses` each; held out:
+# the scenes of val episodes 9000.. (the recipe's, docs/recipes/2026-12-21), HELD_POSES each.
+# 10 000 frames x 1000 steps (~8 min here): visible precision / recall 0.90 / 0.93 on these
+# 1000 held-out frames (the shipped one, 50 000 frames x 3000 + 1500 steps: 0.94 / 0.96 on 3000)
+DEFAULT_DETECTOR = {"scenes": 200, "poses": 50, "held": 20}
+DETECTOR_HELD_OFFSET = 9000
+DETECTOR_HELD_POSES = 50
+DETECTOR_DATA_SEED = 17  # the recipe's frames (+ --seed)
 
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = subparsers.add_parser("train", help="generate training data and train the models")
     p.add_argument("stage", choices=STAGES)
-    p.add_argument("--seed", type=int, default=0, help="training and data seed")
+    p.add_argument(
+        "--seed",
+        type=int,
+        default=0,
+        help="training and data seed (detector frames: seed 17 + this, the recipe's at 0)",
+    )
     p.add_argument("--steps", type=int, default=None, help="optimiser steps (default per model)")
     p.add_argument("--out", default=None, help="checkpoint root (default: sparkd/assets)")
     p.add_argument("--data-dir", default="data", help="where the .npz datasets live")
@@ -73,6 +89,39 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         type=int,
         default=64,
         help="distill stage: the fast planner's vector-field width (the teacher's is 128)",
+    )
+    d = DEFAULT_DETECTOR
+    p.add_argument(
+        "--det-scenes",
+        type=int,
+        default=d["scenes"],
+        help=f"detector stage: train scenes, those of train VLN episodes 0..N-1 (default "
+        f"{d['scenes']}; the shipped detector's recipe: 500)",
+    )
+    p.add_argument(
+        "--det-poses",
+        type=int,
+        default=d["poses"],
+        help=f"detector stage: random poses (frames) per train scene (default {d['poses']}: "
+        f"{d['scenes'] * d['poses']} frames, ~1 min to render; the recipe: 100). With the default "
+        f"{DEFAULT_STEPS['detector']} steps x 64 the whole stage takes ~8 min on 2 cores (~11 "
+        "with other jobs running). Frames are cached in --data-dir, named by every argument",
+    )
+    p.add_argument(
+        "--det-held",
+        type=int,
+        default=d["held"],
+        help=f"detector stage: val scenes (of val episodes {DETECTOR_HELD_OFFSET}..) for the "
+        f"held-out check in train.json, {DETECTOR_HELD_POSES} frames each (default "
+        f"{d['held']}; 0: none)",
+    )
+    p.add_argument(
+        "--det-hard",
+        type=float,
+        default=0.0,
+        help="detector stage: share of the train frames queried with a near miss, a shown "
+        "object's colour with another name or its name with another colour (default 0; the "
+        "recipe's `hard` data: 0.3)",
     )
     p.set_defaults(func=run)
 
@@ -120,8 +169,10 @@ def run(args: argparse.Namespace) -> int:
         )
     root = Path(args.out) if args.out else ASSETS
     ddir = Path(args.data_dir)
-    every = ["data", "planner", "critic", "vlm", "bridge", "distill"]
+    every = ["data", "planner", "critic", "vlm", "bridge", "distill", "detector"]
     stages = every if args.stage == "all" else [args.stage]
+    if "detector" in stages:
+        _check_detector_flags(args)
     report: dict[str, Any] = {}
     t0 = time.monotonic()
     for stage in stages:
@@ -164,6 +215,8 @@ def _need_inputs(
 def _run_stage(stage: str, args: argparse.Namespace, root: Path, ddir: Path) -> Any:
     if stage == "data":
         return _data(args)
+    if stage == "detector":
+        return _detector(args, root, ddir)
     from sparkd.train.data import load
 
     pn_path, vln_path = ddir / "train_pointnav.npz", ddir / "train_vln.npz"
@@ -363,3 +416,75 @@ def _hf_bridges(
             data_meta=meta,
         )
     return out
+
+
+def _check_detector_flags(args: argparse.Namespace) -> None:
+    """Bad --det-* sizes stop `train detector` / `train all` before any work."""
+    if args.det_scenes < 1 or args.det_poses < 1 or args.det_held < 0:
+        raise SystemExit(
+            f"--det-scenes ({args.det_scenes}) and --det-poses ({args.det_poses}) must be >= 1, "
+            f"--det-held ({args.det_held}) >= 0"
+        )
+    if not 0.0 <= args.det_hard <= 0.5:
+        raise SystemExit(f"--det-hard must be a share in [0, 0.5], got {args.det_hard}")
+
+
+def _detector_frames(
+    split: str, scenes: int, poses: int, offset: int, seed: int, hard: float, ddir: Path
+) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Rendered detector frames and their description, from the cache file whose name holds
+    every generation argument (the frames are deterministic), else generated and cached."""
+    from tqdm import tqdm
+
+    from sparkd.train.detector import gen_detector_data, load_detector_data, save_detector_data
+
+    tag = f"_hard{hard:g}" if hard else ""
+    path = ddir / f"detector_{split}_{offset}+{scenes}x{poses}_seed{seed}{tag}.npz"
+    desc = {
+        "split": split,
+        "episodes": f"vln {split} {offset}..{offset + scenes - 1}",
+        "poses_per_scene": poses,
+        "data_seed": seed,
+        "hard": hard,
+        "file": str(path),
+    }
+    if path.exists():
+        log.info("detector frames: reusing %s (delete it to render them again)", path)
+        return load_detector_data(path), desc
+    with tqdm(total=scenes, desc=f"detector data[{split}]", dynamic_ncols=True) as bar:
+        data = gen_detector_data(split, scenes, poses, offset, seed, hard, progress=bar.update)
+    save_detector_data(path, data)
+    return data, desc
+
+
+def _detector(args: argparse.Namespace, root: Path, ddir: Path) -> dict[str, Any]:
+    """The target detector (`sparkd.train.detector`), all heads from scratch, on frames of train
+    scenes; checked on frames of val scenes (`--det-held`), never the test split."""
+    from sparkd.train.common import state_file
+    from sparkd.train.detector import train_detector
+
+    seed = DETECTOR_DATA_SEED + args.seed
+    train, desc = _detector_frames(
+        "train", args.det_scenes, args.det_poses, 0, seed, args.det_hard, ddir
+    )
+    held = None
+    if args.det_held:
+        held, held_desc = _detector_frames(
+            "val", args.det_held, DETECTOR_HELD_POSES, DETECTOR_HELD_OFFSET,
+            DETECTOR_DATA_SEED, 0.0, ddir,
+        )  # fmt: skip
+        desc = {**desc, "held_out": held_desc}
+    out = root / "detector"
+    det, meta = train_detector(
+        train,
+        _steps(args, "detector"),
+        held=held,
+        seed=args.seed,
+        state_path=state_file(out, ddir / "state"),
+        resume=args.resume,
+        progress=True,
+        data_meta=desc,
+    )
+    det.save(str(out), train_meta=meta)
+    log.info("detector saved to %s (held out: %s)", out, meta.get("held_out"))
+    return meta
