@@ -140,3 +140,14 @@ def test_zenoh_json5_entries() -> None:
         "connect/endpoints": '["tcp/h:1"]',
         "scouting/multicast/enabled": "false",
     }
+
+
+def test_the_seek_front_end_is_a_reasoner_option() -> None:
+    assert resolve_config().reasoner.front_end == "vlm"  # opt-in
+    cfg = resolve_config(overrides={"reasoner.front_end": "seek"})
+    assert cfg.reasoner.front_end == "seek" and cfg.reasoner.detector_checkpoint is None
+    with pytest.raises(ConfigError, match="'vlm' or 'seek'"):
+        resolve_config(overrides={"reasoner.front_end": "seak"})
+    hf = {"reasoner.backend": "hf", "reasoner.model_path": "/m", "reasoner.bridge_checkpoint": "/b"}
+    with pytest.raises(ConfigError, match="embedded VLM"):
+        resolve_config(overrides={**hf, "reasoner.front_end": "seek"})
