@@ -1,6 +1,6 @@
 """Model performance: planner cycle (the default and the fast planner), VLM prefill/decode, streaming overhead, bridge vs prefix, the
-s1 own-map route (EgoMap update + waypoint per plan, replayed over a real val episode) and the
-stall recovery's rescue trajectory.
+s1 own-map route (EgoMap update + waypoint per plan, replayed over a real val episode), the
+stall recovery's rescue trajectory and the seek front-end's step per observation.
 
     python benchmarks/models.py [--json PATH] [--repeats N]
 
@@ -59,6 +59,58 @@ def interleaved(
             "p99_ms": float(np.percentile(a, 99)),
             "mean_ms": float(a.mean()),
             "vs_first_p50": float(np.percentile(a, 50)) / (first * 1e3),
+        }
+    return out
+
+
+def seek_benchmark(min_steps: int = 300) -> dict[str, dict[str, float]]:
+    """The seek front-end's cost per observation (`Seeker.step`: detector, evidence, own map,
+    search / approach decisions) on the frames of val VLN episodes driven by the pathfollower
+    (a step every 0.1 s), for instructions that name the target's colour (one query) and bare
+    names (every colour in one batch); and `Seeker.answer`."""
+    from sparkd.models.detector import TargetDetector
+    from sparkd.models.seeker import Seeker
+    from sparkd.sim.controllers import make_controller
+    from sparkd.sim.episodes import make_episodes
+    from sparkd.sim.instructions import target_phrase
+    from sparkd.sim.world import World
+
+    det = TargetDetector.load()
+    ts: dict[str, list[float]] = {"colour": [], "bare": []}
+    answers: list[float] = []
+    for spec in make_episodes("vln", "val", 40):
+        kind = "colour" if target_phrase(spec.instruction) == spec.target_object else "bare"
+        if len(ts[kind]) >= min_steps:
+            continue
+        world = World(spec)
+        ctrl = make_controller("pathfollower", world)
+        seeker = Seeker(spec.instruction, det, world.pose, float(world.settings.sim.fov_deg))
+        traj = None
+        for tick in range(400):
+            if world.done:
+                break
+            if tick % 2 == 0:
+                obs = world.observe()
+                t0 = time.perf_counter()
+                if not seeker.step(world.pose, obs.rgb, obs.depth, world.time):
+                    break  # it said "stop"
+                ts[kind].append(time.perf_counter() - t0)
+                t0 = time.perf_counter()
+                seeker.answer(world.pose)
+                answers.append(time.perf_counter() - t0)
+                traj = ctrl.plan(world)
+            world.step(traj)
+        if all(len(v) >= min_steps for v in ts.values()):
+            break
+    out = {}
+    for kind, v in (*ts.items(), ("answer", answers)):
+        a = np.asarray(v) * 1e3
+        name = "seek front-end answer" if kind == "answer" else f"seek front-end step ({kind})"
+        out[name] = {
+            "p50_ms": float(np.percentile(a, 50)),
+            "p99_ms": float(np.percentile(a, 99)),
+            "mean_ms": float(a.mean()),
+            "n": float(len(a)),
         }
     return out
 
@@ -195,6 +247,7 @@ def main() -> int:
         h = rng.normal(size=(k, n_l, d)).astype(np.float32)
         res[f"bridge xattn k={k}"] = timeit(lambda h=h: bridge(h), args.repeats)
     res.update(route_benchmark())
+    res.update(seek_benchmark())
     print(f"{'benchmark':48s} {'p50 ms':>9s} {'p99 ms':>9s}  extra")
     for name, r in res.items():
         extra = {k: round(v, 3) for k, v in r.items() if k not in ("p50_ms", "p99_ms", "mean_ms")}

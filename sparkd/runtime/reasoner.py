@@ -226,7 +226,7 @@ class Reasoner:
             self.pending.clear()
             self.next_start = -1e18
         obs = self._collect_frame(now)
-        if obs is not None and self.detector is not None:
+        if obs is not None and self.detector is not None and ctl.method not in POINT_METHODS:
             self._seek_step(obs, ctl.episode_id)
         self.release(now)
         if self.pending or now + 1e-9 < self.next_start:
