@@ -13,3 +13,8 @@ for o in 0 100; do python docs/recipes/2026-12-21d/vln_eval.py seek 100 $o /tmp/
 python docs/recipes/2026-12-21b/paired.py docs/results/f3_test/test_vln_stream_2026-12-21c.json /tmp/fe/test_seek_0.json,/tmp/fe/test_seek_100.json
 # 3. the same front-end through the daemon's processes (lockstep benchmark)
 sparkd bench --task vln --methods stream --modes idealized,realistic --front-end seek --episodes 20 --out runs/seek_bench
+# 4. fresh val 9210..9289: a stop that needs the object's identity over the approach (the mean
+#    P(visible) of the last views of the estimate), against the shipped front-end, paired
+for o in 9210 9250; do python docs/recipes/2026-12-21d/vln_eval.py seek 40 $o /tmp/fe/seek_$o.json > /tmp/fe/seek_$o.log &
+  python docs/recipes/2026-12-21d/identity_stop.py 40 $o /tmp/fe/ident_$o.json > /tmp/fe/ident_$o.log & done; wait
+python docs/recipes/2026-12-21b/paired.py /tmp/fe/seek_9210.json,/tmp/fe/seek_9250.json /tmp/fe/ident_9210.json,/tmp/fe/ident_9250.json
