@@ -285,6 +285,10 @@ class VlmReasoner:
     def streaming(self, on: bool) -> None:
         self.streamer.enabled = on
 
+    def unknown_words(self, text: str) -> list[str]:
+        """The words of `text` outside the vocabulary (`generate(say=text)` refuses those)."""
+        return [w for w in words(text) if w not in self.tokenizer.index]
+
     def generate(
         self,
         frames: np.ndarray,
@@ -304,7 +308,7 @@ class VlmReasoner:
         forced: list[int] | None = None
         if say is not None:
             forced = [*self.tokenizer.encode(say), self.tokenizer.eos_id]
-            unknown = [w for w in words(say) if w not in self.tokenizer.index]
+            unknown = self.unknown_words(say)
             if unknown:
                 raise ValueError(f"words outside the VLM's vocabulary in {say!r}: {unknown}")
         x = frames_tensor(frames, self.cfg.n_frames, self.cfg.image_size)

@@ -96,13 +96,16 @@ class Reasoner:
             from sparkd.models.detector import TargetDetector
 
             if self.backend != "embedded":
-                raise ValueError("reasoner.front_end seek needs the embedded VLM (backend hf)")
+                raise ValueError(
+                    f"reasoner.front_end seek needs backend embedded, not {self.backend!r}"
+                )
             self.detector = TargetDetector.load(rcfg.get("detector_checkpoint"))
             self.fov_deg = float(dict(comp.cfg.get("sim", {})).get("fov_deg", FOV_DEG))
             xattn_path = xattn_path or str(asset_dir("bridge_label"))
         self.seeker: Any = None  # the episode's Seeker (front_end seek)
         self._seeker_episode = ""
         self.seek_no_target = 0  # episodes whose instruction names no target the seeker knows
+        self.say_refused = 0  # front-end answers with a word outside the VLM's vocabulary
         self._bridge_paths = {
             "xattn": xattn_path,
             "meanpool": rcfg.get("meanpool_checkpoint"),
@@ -278,7 +281,11 @@ class Reasoner:
         t = start
         t_mark = self.wall.now()
         first = True
-        steps = (
+        if say is not None and self.vlm.unknown_words(say):  # it cannot say that: it answers
+            self.say_refused += 1
+            log.error("front-end answer %r has words outside the VLM's vocabulary", say)
+            say = None
+        steps = (  # only the embedded VLM takes `say` (front_end seek requires it)
             self.vlm.generate(frames, text, self.max_tokens)
             if say is None
             else self.vlm.generate(frames, text, self.max_tokens, say=say)
@@ -392,6 +399,7 @@ def main(comp: Component) -> None:
         "outputs_discarded": float(r.discarded),
         "cycles_refused": float(r.cycles_refused),
         "seek_no_target": float(r.seek_no_target),
+        "say_refused": float(r.say_refused),
     }
     for now in comp.ticks(0.01):
         r.step(now)

@@ -96,6 +96,7 @@ def test_say_streams_the_hidden_states_of_a_forced_answer(model: TinyVlm) -> Non
     assert len(list(r.generate(frames, "walk", max_tokens=3, say=text))) == 3
     with pytest.raises(ValueError, match="purple"):
         list(r.generate(frames, "walk", say="head purple"))
+    assert r.unknown_words("head purple") == ["purple"] and r.unknown_words(text) == []
 
 
 def test_saying_its_own_answer_reproduces_the_shipped_vlm_stream() -> None:
