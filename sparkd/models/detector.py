@@ -47,6 +47,12 @@ class DetectorConfig:
     min_px: int = 6  # pixels of the target for "visible"
     min_block_px: int = 3  # pixels of a block for "the target's block"
     pos_weight: float = 5.0  # the block loss's weight on the rare positive blocks
+    # a fifth input channel: each pixel's height above the floor, from its depth and row
+    # (`height_channel`), so the net reads an object's top and so its kind (a 0.75 m table, a
+    # 0.9 m counter, a 1.3 m plant) directly; needs the camera's height and field of view
+    height: bool = False
+    camera_h_m: float = 1.0
+    fov_deg: float = 90.0
     colors: tuple[str, ...] = field(default_factory=lambda: tuple(sorted(COLOR_WORDS)))
     names: tuple[str, ...] = field(default_factory=lambda: tuple(sorted(OBJECT_WORDS)))
 
@@ -61,7 +67,7 @@ class DetectorNet(nn.Module):
         self.cfg = cfg
         strides = (2, 2, 2, 1)
         self.convs = nn.ModuleList()
-        c = 4  # RGB + depth
+        c = 5 if cfg.height else 4  # RGB + depth (+ height)
         for w, s in zip(cfg.width, strides, strict=True):
             self.convs.append(nn.Conv2d(c, w, 3, stride=s, padding=1))
             c = w
@@ -98,6 +104,31 @@ def rgbd_tensor(rgb: np.ndarray, depth: np.ndarray) -> torch.Tensor:
     x = torch.from_numpy(np.array(rgb, np.uint8)).float().permute(0, 3, 1, 2) / 255.0  # a copy
     d = np.clip(np.asarray(depth, np.float32), 0.0, DEPTH_MAX_M) / DEPTH_MAX_M
     return torch.cat([x, torch.from_numpy(d)[:, None]], 1)
+
+
+HEIGHT_MAX_M = 2.5  # the height channel is scaled to [0, 1] by this (the ceiling)
+
+
+def height_channel(depth: np.ndarray, camera_h_m: float, fov_deg: float) -> np.ndarray:
+    """depth (B, h, w) m (perpendicular, as rendered) -> (B, h, w) height above the floor of
+    each pixel's surface, in [0, 1] of HEIGHT_MAX_M; 0 where the depth is clipped (nothing seen
+    within DEPTH_MAX_M)."""
+    d = np.asarray(depth, np.float32)
+    h, w = d.shape[-2:]
+    f = (w / 2) / np.tan(np.radians(fov_deg) / 2)
+    up = (h / 2 - (np.arange(h, dtype=np.float32) + 0.5)) / f  # (h,) tan of each row's elevation
+    z = camera_h_m + d * up[:, None]
+    z = np.where(d < DEPTH_MAX_M - 1e-3, z, 0.0)
+    return np.clip(z / HEIGHT_MAX_M, 0.0, 1.0).astype(np.float32)  # type: ignore[no-any-return]
+
+
+def detector_input(rgb: np.ndarray, depth: np.ndarray, cfg: DetectorConfig) -> torch.Tensor:
+    """rgb (B, h, w, 3) uint8, depth (B, h, w) m -> the net's input (B, 4 or 5, h, w)."""
+    x = rgbd_tensor(rgb, depth)
+    if not cfg.height:
+        return x
+    z = height_channel(np.asarray(depth, np.float32), cfg.camera_h_m, cfg.fov_deg)
+    return torch.cat([x, torch.from_numpy(z)[:, None]], 1)
 
 
 @dataclass(frozen=True)
@@ -160,10 +191,29 @@ class TargetDetector:
         )
 
     @torch.inference_mode()
+    def detect_any(self, rgb: np.ndarray, depth: np.ndarray, queries: list[Query]) -> Detection:
+        """Any of several targets, in one batch: per block the most likely of every query's
+        colours (each capped by its own visible), `visible` the most likely overall, `color`
+        that query's."""
+        pairs = [(c, q.name_index) for q in queries for c in q.colors]
+        if not pairs:
+            raise QueryError("detect_any needs at least one query")
+        n = len(pairs)
+        x = detector_input(rgb[None], np.asarray(depth, np.float32)[None], self.cfg)
+        x = x.expand(n, -1, -1, -1)
+        color, name = (torch.tensor(v) for v in zip(*pairs, strict=True))
+        vis, _, blocks = self.net(x, color, name)
+        p = torch.sigmoid(vis)  # (n,)
+        prob = torch.minimum(torch.sigmoid(blocks), p[:, None, None]).amax(0).numpy()
+        i = int(torch.argmax(p))
+        return Detection(float(p[i]), prob, self.cfg.colors[pairs[i][0]])
+
+    @torch.inference_mode()
     def detect(self, rgb: np.ndarray, depth: np.ndarray, query: Query) -> Detection:
         """rgb (h, w, 3) uint8, depth (h, w) m; the most likely of the query's colours."""
         n = len(query.colors)
-        x = rgbd_tensor(rgb[None], np.asarray(depth, np.float32)[None]).expand(n, -1, -1, -1)
+        x = detector_input(rgb[None], np.asarray(depth, np.float32)[None], self.cfg)
+        x = x.expand(n, -1, -1, -1)
         vis, _, blocks = self.net(x, torch.tensor(query.colors), torch.full((n,), query.name_index))
         p = torch.sigmoid(vis).numpy()  # (n,) one per colour
         i = int(np.argmax(p))
@@ -179,5 +229,7 @@ __all__ = [
     "Query",
     "QueryError",
     "TargetDetector",
+    "detector_input",
+    "height_channel",
     "rgbd_tensor",
 ]

@@ -28,6 +28,7 @@ NEG_MAX_M = 3.5  # a block without the target refutes its surface only this near
 REFUTE_M, REFUTE = 1.0, -8.0  # on a refuted approach: cells this near, set to at most this
 CAMERA_H, CEILING_H, DEPTH_MAX = 1.0, 2.5, 5.0  # m: the floor / ceiling planes, the depth clip
 SURE_P, NEAR_M = 0.95, 2.0  # "sure": visible > SURE_P with a target block this near
+SECTOR_TOL_M = 1.0  # a surface the detector sees lies this far from the object's centre
 
 
 def logit(p: float) -> float:
@@ -65,6 +66,33 @@ class TargetEvidence:
         self.vetoed = np.zeros((n, n), bool)  # refuted on approach: no positive evidence again
         self.fov_deg = fov_deg
         self.pos_weight = pos_weight
+        self._centres: np.ndarray | None = None
+
+    def centres(self) -> np.ndarray:
+        """(n, n, 2) world xy of every cell's centre (computed once; do not write to it)."""
+        if self._centres is None:
+            n = self.L.shape[0]
+            rr, cc = np.mgrid[0:n, 0:n]
+            self._centres = self.origin + (np.stack([cc, rr], -1) + 0.5) * RES_M
+        return self._centres
+
+    def restrict_to_direction(self, start_pose: np.ndarray, direction: str) -> int:
+        """The instruction states the target's direction class from the start pose
+        (`sparkd.sim.instructions.stated_direction`, true to the object's centre): a cell
+        farther than SECTOR_TOL_M (a surface's offset from the centre) from that sector's cone
+        gets no positive evidence in the episode. Returns the number of cells barred."""
+        from sparkd.sim.instructions import outside_sector, wrap_angle
+
+        x, y, yaw = (float(v) for v in start_pose[:3])
+        c = self.centres()
+        dist = np.hypot(c[..., 0] - x, c[..., 1] - y)
+        bear = np.arctan2(c[..., 1] - y, c[..., 0] - x) - yaw
+        out = np.frompyfunc(lambda b: outside_sector(wrap_angle(b), direction), 1, 1)(bear)
+        off = dist * np.sin(np.minimum(out.astype(np.float64), math.pi / 2))  # m to the cone
+        barred = off > SECTOR_TOL_M
+        self.L[barred] = np.minimum(self.L[barred], 0.0)
+        self.vetoed |= barred
+        return int(barred.sum())
 
     def cell(self, xy: np.ndarray) -> tuple[int, int] | None:
         c = np.floor((np.asarray(xy) - self.origin) / RES_M).astype(int)
@@ -130,9 +158,6 @@ class TargetEvidence:
 
     def refute(self, xy: np.ndarray) -> None:
         """The target is not at `xy` (the robot came near and was not sure): for the episode."""
-        n = self.L.shape[0]
-        rr, cc = np.mgrid[0:n, 0:n]
-        centres = self.origin + (np.stack([cc, rr], -1) + 0.5) * RES_M  # (n, n, 2)
-        near = np.hypot(*(centres - xy).transpose(2, 0, 1)) <= REFUTE_M
+        near = np.hypot(*(self.centres() - xy).transpose(2, 0, 1)) <= REFUTE_M
         self.L[near] = np.minimum(self.L[near], REFUTE)
         self.vetoed |= near

@@ -60,8 +60,10 @@ class PlannerConfig:
     # walker closing in from one walking away; see `with_motion`
     motion: bool = False
     # PointNav: τ* is executed this many times faster along the same path (`retime`); 1 = as
-    # the flow made it. Slot (VLN) and no-goal plans are never retimed.
+    # the flow made it. No-goal plans are never retimed.
     point_pace: float = 1.0
+    # the same for slot (VLN) goals
+    slot_pace: float = 1.0
     # the vector field's own width (None = d): a narrower field cross-attends to the same
     # d-wide context c_t (observation tokens, slots) through its key/value projections, so the
     # encoder, the goal tokens and the bridge are shared with a d-wide planner (see `distill`)
@@ -278,8 +280,10 @@ class FlowPlanner:
         self.safe_threshold = net.cfg.safe_threshold
         self.keep_fraction = net.cfg.keep_fraction
         self.point_pace = net.cfg.point_pace  # PointNav τ* speed-up, see `retime`
-        if not self.point_pace > 0:
-            raise ValueError(f"point_pace must be > 0, got {self.point_pace}")
+        self.slot_pace = net.cfg.slot_pace  # the same for slot (VLN) goals
+        for name in ("point_pace", "slot_pace"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"{name} must be > 0, got {getattr(self, name)}")
 
     @classmethod
     def load(
@@ -395,6 +399,13 @@ class FlowPlanner:
             raise ValueError(f"select must be 'critic' or 'random', got {select!r}")
         c = cands.numpy().astype(np.float32)
         traj = c[index].copy()
-        if isinstance(goal, PointGoal) and self.point_pace != 1.0:
-            traj = retime(traj, self.point_pace)
+        pace = (
+            self.point_pace
+            if isinstance(goal, PointGoal)
+            else self.slot_pace
+            if isinstance(goal, SlotGoal)
+            else 1.0
+        )
+        if pace != 1.0:
+            traj = retime(traj, pace)
         return PlanResult(traj, c, scores.numpy().astype(np.float32), index)

@@ -23,16 +23,18 @@ before the first run of the 2026-12-21b/c recipes (`evidence_seek.py`, `seek_str
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
 
-from sparkd.models.detector import QueryError, TargetDetector
+from sparkd.models.detector import Query, QueryError, TargetDetector
 from sparkd.models.egomap import EgoMap, EgoMapConfig
 from sparkd.models.evidence import TargetEvidence
 from sparkd.models.explorer import Explorer
 from sparkd.models.reasoning import ReasoningLabels
-from sparkd.sim.instructions import stated_direction, target_phrase
+from sparkd.models.rooms import RoomPrior
+from sparkd.sim.instructions import stated_direction, target_phrase, target_room
 
 STATED_RAD = {"ahead": 0.0, "left": math.pi / 2, "right": -math.pi / 2, "behind": math.pi}
 STEP_S = 0.1  # the front-end's period (the planner's, 10 Hz)
@@ -41,14 +43,33 @@ MOVE_M, MOVE_GAIN = 1.0, 2.0  # the estimate moves this far only for this much m
 ARRIVE_M, RECENT_S = 1.5, 1.0  # the VLN success radius is 3 m
 DIRECT_M = 2.5  # this near the estimate the waypoint is the estimate itself (no route)
 FAR_M = 10.0  # the answer's goal distance while there is no estimate
+CONTEXT_S = 0.5  # the room check's period: the objects the named room cannot hold
+CONTEXT_M, OWN_M = 3.5, 1.0  # such an object this near an estimate (not this near: itself)
+CONTEXT_GO = GO  # ... with this much evidence refutes it
+
+
+@functools.cache
+def shipped_room_prior() -> RoomPrior:
+    return RoomPrior.load()
 
 
 class Seeker:
     """One episode's front-end: `step` per observation, `answer` per reasoner cycle."""
 
     def __init__(
-        self, instruction: str, detector: TargetDetector, start_pose: np.ndarray, fov_deg: float
+        self,
+        instruction: str,
+        detector: TargetDetector,
+        start_pose: np.ndarray,
+        fov_deg: float,
+        *,
+        direction_filter: bool = True,
+        room_check: bool = False,
+        room_prior: RoomPrior | None = None,
     ) -> None:
+        """`direction_filter`: no target where the instruction's stated direction says it is
+        not; `room_check`: refuse an estimate beside an object the named room cannot hold
+        (`room_prior`, default the shipped `RoomPrior`)."""
         phrase = target_phrase(instruction)
         if phrase is None:
             raise QueryError(f"no target object found in the instruction {instruction!r}")
@@ -61,6 +82,19 @@ class Seeker:
         self.evidence = TargetEvidence(pose[:2], fov_deg, detector.cfg.pos_weight)
         d = stated_direction(instruction)
         self.head = float(pose[2]) + STATED_RAD[d] if d is not None else None
+        if d is not None and direction_filter:
+            self.evidence.restrict_to_direction(pose, d)
+        self.room = target_room(instruction)
+        self.context: list[Query] = []  # queries of the objects the named room cannot hold
+        if self.room is not None and room_check:
+            room_prior = room_prior or shipped_room_prior()
+            for name in room_prior.excluded(self.room):
+                colors = [c for c in room_prior.colors(name) if c in detector.cfg.colors]
+                if name in detector.cfg.names and name != self.query.name and colors:
+                    self.context += [detector.query(f"{c} {name}") for c in colors]
+        self.context_ev = TargetEvidence(pose[:2], fov_deg, detector.cfg.pos_weight)
+        self.last_context = -math.inf
+        self.room_vetoes = 0
         self.est: np.ndarray | None = None
         self.route: EgoMap | None = None
         self.last_sure = -math.inf
@@ -87,12 +121,34 @@ class Seeker:
         self.color_score[det.color] = self.color_score.get(det.color, 0.0) + det.visible
         if self.evidence.update(pose, depth, det.visible, det.blocks):
             self.last_sure = t
+        if self.context and t >= self.last_context + CONTEXT_S - 1e-6:
+            self.last_context = t
+            other = self.det.detect_any(rgb, depth, self.context)
+            self.context_ev.update(pose, depth, other.visible, other.blocks)
         self._decide(pose, depth, t)
         return True
 
+    def other_room(self, xy: np.ndarray) -> bool:
+        """Does an object the named room cannot hold stand within CONTEXT_M of `xy` (not
+        within OWN_M: the estimate's own surface)?"""
+        if not self.context:
+            return False
+        ce = self.context_ev
+        d = np.hypot(*(ce.centres() - xy).transpose(2, 0, 1))
+        ring = (d <= CONTEXT_M) & (d > OWN_M)
+        return bool(ring.any()) and float(ce.L[ring].max()) >= CONTEXT_GO
+
     def _decide(self, pose: np.ndarray, depth: np.ndarray, t: float) -> None:
         ev = self.evidence
+        if self.est is not None and self.other_room(self.est):
+            ev.refute(self.est)
+            self.room_vetoes += 1
+            self.est = self.route = None
         xy, score = ev.best()
+        if score >= GO and self.other_room(xy):
+            ev.refute(xy)
+            self.room_vetoes += 1
+            xy, score = ev.best()
         est = self.est
         if (
             est is not None

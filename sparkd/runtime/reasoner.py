@@ -105,6 +105,7 @@ class Reasoner:
         self.seeker: Any = None  # the episode's Seeker (front_end seek)
         self._seeker_episode = ""
         self.seek_no_target = 0  # episodes whose instruction names no target the seeker knows
+        self._seek_past = {"refuted": 0, "room_vetoes": 0}  # of the seekers of past episodes
         self.say_refused = 0  # front-end answers with a word outside the VLM's vocabulary
         self._bridge_paths = {
             "xattn": xattn_path,
@@ -188,6 +189,9 @@ class Reasoner:
             if instr is None or instr.episode_id != episode_id:
                 return  # the instruction comes first; wait for it
             self._seeker_episode = episode_id
+            if self.seeker is not None:
+                for k in self._seek_past:
+                    self._seek_past[k] += getattr(self.seeker, k)
             try:
                 self.seeker = Seeker(instr.text, self.detector, np.asarray(obs.pose), self.fov_deg)
             except QueryError as e:
@@ -196,6 +200,12 @@ class Reasoner:
                 log.error("episode %s: %s; the VLM answers itself", episode_id, e)
         if self.seeker is not None:
             self.seeker.step(obs.pose, obs.rgb, obs.depth, float(obs.stamp))
+
+    def seek_count(self, what: str) -> int:
+        """Estimates the seekers refused over all episodes: `refuted` (not sure on arrival) or
+        `room_vetoes` (beside an object the named room cannot hold)."""
+        now = getattr(self.seeker, what) if self.seeker is not None else 0
+        return self._seek_past[what] + int(now)
 
     def release(self, now: float) -> None:
         # Sim clock: put an output on the bus one tick before it is due (consumers keep it
@@ -399,6 +409,8 @@ def main(comp: Component) -> None:
         "outputs_discarded": float(r.discarded),
         "cycles_refused": float(r.cycles_refused),
         "seek_no_target": float(r.seek_no_target),
+        "seek_refuted": float(r.seek_count("refuted")),
+        "seek_room_vetoes": float(r.seek_count("room_vetoes")),
         "say_refused": float(r.say_refused),
     }
     for now in comp.ticks(0.01):

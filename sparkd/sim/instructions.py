@@ -182,6 +182,25 @@ def direction_class(bearing_rad: float) -> str:
     return "left" if b > 0 else "right"
 
 
+def outside_sector(bearing_rad: float, direction: str) -> float:
+    """How far (rad, >= 0) a bearing lies outside the sector of the direction class
+    `direction`; 0 inside it (the inverse of `direction_class`'s test)."""
+    b = abs(math.degrees(bearing_rad))
+    side = math.degrees(bearing_rad) > 0
+    if direction == "ahead":
+        out = max(0.0, b - SECTOR_DEG)
+    elif direction == "behind":
+        out = max(0.0, 180.0 - SECTOR_DEG - b)
+    elif direction in ("left", "right"):
+        if side != (direction == "left"):  # the other side: through ahead or behind
+            out = min(b + SECTOR_DEG, 180.0 - b + SECTOR_DEG)
+        else:
+            out = max(0.0, SECTOR_DEG - b, b - (180.0 - SECTOR_DEG))
+    else:
+        raise ValueError(f"direction must be one of {sorted(_TURN)}, got {direction!r}")
+    return math.radians(out)
+
+
 def direction_is_clear(bearing_rad: float) -> bool:
     b = abs(math.degrees(bearing_rad))
     return abs(b - SECTOR_DEG) > MARGIN_DEG and abs(b - (180.0 - SECTOR_DEG)) > MARGIN_DEG
@@ -243,13 +262,16 @@ def vocabulary(texts: Iterable[str]) -> dict[str, dict[str, int]]:
 
 
 def _template_regex(template: str) -> re.Pattern[str]:
-    """A template as a regex whose group `obj` is the target ("{obj}" again: the same words)."""
+    """A template as a regex whose group `obj` is the target ("{obj}" again: the same words) and
+    group `room` the target's room."""
     out, seen = "", False
     for lit, slot, _, _ in string.Formatter().parse(template):
         out += re.escape(lit)
         if slot == "obj":
             out += r"(?P=obj)" if seen else r"(?P<obj>[a-z]+(?: [a-z]+)?)"
             seen = True
+        elif slot == "room":
+            out += r"(?P<room>[a-z ]+?)"
         elif slot is not None:
             out += r"[A-Za-z ]+?"
     return re.compile(f"^{out}$")
@@ -266,4 +288,15 @@ def target_phrase(text: str) -> str | None:
         m = rx.match(t)
         if m is not None:
             return m.group("obj")
+    return None
+
+
+def target_room(text: str) -> str | None:
+    """The room an instruction places the target in ("dining area"), if it reads as one of the
+    benchmark's templates with a {room}; None otherwise (no room named, or other text)."""
+    t = " ".join(text.split())
+    for rx in _TEMPLATE_RES:
+        m = rx.match(t)
+        if m is not None:
+            return m.groupdict().get("room")
     return None

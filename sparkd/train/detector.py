@@ -13,6 +13,7 @@ same frames as the recipe for the same arguments.
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import signal
 import threading
@@ -27,7 +28,7 @@ import numpy as np
 import torch
 import torch.nn.functional as F
 
-from sparkd.models.detector import DetectorConfig, DetectorNet, TargetDetector, rgbd_tensor
+from sparkd.models.detector import DetectorConfig, DetectorNet, TargetDetector, detector_input
 from sparkd.train.common import load_state, metadata, save_state
 
 log = logging.getLogger(__name__)
@@ -200,11 +201,25 @@ def nearest_depth(depth: np.ndarray, blocks: np.ndarray, cfg: DetectorConfig) ->
 
 
 # --- training -------------------------------------------------------------------------------
+def with_height_channel(det: TargetDetector) -> TargetDetector:
+    """A copy of `det` that also reads the height channel (`DetectorConfig.height`); the new
+    input's first-layer weights start at zero, so the copy computes what `det` does until
+    trained."""
+    if det.cfg.height:
+        raise ValueError("the detector already reads the height channel")
+    net = DetectorNet(dataclasses.replace(det.cfg, height=True))
+    state = det.net.state_dict()
+    w = state["convs.0.weight"]  # (C, 4, 3, 3)
+    state["convs.0.weight"] = torch.cat([w, torch.zeros_like(w[:, :1])], 1)
+    net.load_state_dict(state)
+    return TargetDetector(net)
+
+
 def detector_loss(
     net: DetectorNet, data: dict[str, np.ndarray], idx: np.ndarray, flip: bool
 ) -> torch.Tensor:
     """BCE(visible) + BCE(8 column bins) + BCE(blocks, pos_weight) on the samples `idx`."""
-    x = rgbd_tensor(data["rgb"][idx], data["depth"][idx])  # (B, 4, 64, 64)
+    x = detector_input(data["rgb"][idx], data["depth"][idx], net.cfg)  # (B, 4 or 5, 64, 64)
     y_vis = torch.from_numpy(data["vis"][idx].astype(np.float32))  # (B,)
     y_bins = torch.from_numpy(head_bins(data["bins"][idx]).astype(np.float32))  # (B, 8)
     y_blk = torch.from_numpy(
@@ -370,7 +385,7 @@ def evaluate_detector(
     for k in range(0, len(data["vis"]), EVAL_CHUNK):
         s = slice(k, k + EVAL_CHUNK)
         v, _, bl = det.net(
-            rgbd_tensor(data["rgb"][s], data["depth"][s]),
+            detector_input(data["rgb"][s], data["depth"][s], cfg),
             torch.from_numpy(data["color"][s].astype(np.int64)),
             torch.from_numpy(data["name"][s].astype(np.int64)),
         )
@@ -408,4 +423,5 @@ __all__ = [
     "nearest_depth",
     "save_detector_data",
     "train_detector",
+    "with_height_channel",
 ]

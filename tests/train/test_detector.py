@@ -148,6 +148,53 @@ def test_fine_tuning_trains_a_copy_of_the_given_detector(tiny: dict[str, np.ndar
     assert not all(torch.equal(before[k], new[k]) for k in before)
 
 
+def test_the_height_channel_reads_each_objects_top() -> None:
+    """The fifth input is each pixel's height above the floor: an object's highest pixel is
+    its top (within a pixel's height at its depth), and clipped depth reads 0."""
+    from sparkd.models.detector import HEIGHT_MAX_M, height_channel
+
+    spec = make_episodes("vln", "train", 1)[0]
+    scene = make_scene(spec.scene_kind, spec.scene_seed)
+    ren = scene.renderer()
+    cells = scene.cell_to_world(np.argwhere(scene.traversable))
+    rng = np.random.default_rng(1)
+    checked = 0
+    for _ in range(12):
+        pose = np.array([*cells[rng.integers(len(cells))], rng.uniform(-np.pi, np.pi)])
+        _, depth, ids = ren.render_with_ids(pose, np.zeros((0, 2)), 0.3, 64, 64, 90.0)
+        z = height_channel(depth[None], 1.0, 90.0)[0] * HEIGHT_MAX_M
+        assert (z[depth >= 4.999] == 0).all() and z.min() >= 0
+        for i in np.unique(ids[ids >= 0]):
+            m = ids == i
+            d = float(np.median(depth[m]))
+            o = scene.objects[int(i)]
+            # the top is in view: the object is nearer than where the frame's top row cuts it
+            floor = o.name not in ("tv", "whiteboard")  # wall-mounted: `height` is its extent
+            if floor and m.sum() >= 20 and d < 4.0 and o.height - 1.0 < 0.9 * d:
+                assert abs(float(z[m].max()) - o.height) <= 2.5 * d / 32 + 0.02, o.label
+                checked += 1
+    assert checked >= 5
+
+
+def test_with_height_channel_starts_as_the_detector_it_copies(
+    tiny: dict[str, np.ndarray],
+) -> None:
+    shipped = TargetDetector.load()
+    assert not shipped.cfg.height
+    wide = td.with_height_channel(shipped)
+    assert wide.cfg.height and wide.net.convs[0].in_channels == 5
+    i = int(np.argmax(tiny["px"]))
+    label = _label(tiny, i)
+    a = shipped.detect(tiny["rgb"][i], tiny["depth"][i], shipped.query(label))
+    b = wide.detect(tiny["rgb"][i], tiny["depth"][i], wide.query(label))
+    assert a.visible == pytest.approx(b.visible, abs=1e-6)
+    np.testing.assert_allclose(a.blocks, b.blocks, atol=1e-6)
+    tuned, _ = train_detector(tiny, 3, batch=8, init=wide, lr=1e-2)
+    assert tuned.net.convs[0].weight[:, 4].abs().sum() > 0  # the new input is trained
+    with pytest.raises(ValueError, match="already"):
+        td.with_height_channel(wide)
+
+
 def test_the_shipped_detector_sees_a_target_in_plain_view() -> None:
     det = TargetDetector.load()
     assert det.cfg.colors == CFG.colors and det.cfg.names == CFG.names

@@ -1,0 +1,57 @@
+"""SLOT_PACE=1.3 python docs/recipes/2026-12-21e/vln_eval.py FRONT_END N OFFSET OUT [SPLIT]
+
+As docs/recipes/2026-12-21d/vln_eval.py, with the planner's `slot_pace` from $SLOT_PACE (default: the
+shipped checkpoint's) and the seeker as shipped at the commit that runs it.
+
+
+VLN `stream` in process (`sparkd.train.evaluate.run_vln`: 0.15 s prefill + 0.03 s per token,
+cycles back to back, idealized otherwise) on N episodes of SPLIT (default val) from OFFSET, with
+the shipped models and the reasoner's answer said by FRONT_END:
+
+* `vlm`: the VLM's own decoding, with the shipped bridge (the shipped `stream`);
+* `seek`: the seek front-end of `sparkd.models.seeker` (shipped target detector, evidence on the
+  own map, frontier search), teacher-forced through the shipped VLM, with the shipped
+  `bridge_label` (what `reasoner.front_end: seek` runs in the daemon).
+
+Writes OUT (JSON: per-episode [success, collision, NE, end_reason]) after every episode.
+"""
+
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from sparkd.models.bridge import LatentBridge
+from sparkd.models.checkpoint import asset_dir
+from sparkd.models.detector import TargetDetector
+from sparkd.models.planner import FlowPlanner
+from sparkd.models.vlm import VlmReasoner
+from sparkd.sim.episodes import make_episodes
+from sparkd.train.evaluate import episode_line, run_vln
+
+torch.set_num_threads(1)
+front_end, n, off, out = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), Path(sys.argv[4])
+split = sys.argv[5] if len(sys.argv) > 5 else "val"
+if front_end not in ("vlm", "seek"):
+    raise SystemExit(f"FRONT_END must be vlm or seek, got {front_end!r}")
+seek = front_end == "seek"
+reasoner, planner = VlmReasoner.load(), FlowPlanner.load()
+if os.environ.get("SLOT_PACE"):
+    planner.slot_pace = float(os.environ["SLOT_PACE"])
+bridge = LatentBridge.load(str(asset_dir("bridge_label")) if seek else None)
+detector = TargetDetector.load() if seek else None
+rows: dict[str, list] = {}
+t0 = time.monotonic()
+for i, spec in enumerate(make_episodes("vln", split, n, seed_offset=off)):
+    r, _ = run_vln(spec, reasoner, bridge, planner, detector=detector)
+    rows[str(off + i)] = [int(r.success), int(r.collision), round(r.geodesic_end, 2), r.end_reason]
+    print(episode_line(off + i, r), f"({time.monotonic() - t0:.0f} s)", flush=True)
+    meta = dict(mode=f"stream, front_end {front_end}, slot_pace {planner.slot_pace}", split=split, eval_s=round(time.monotonic() - t0, 1),
+                columns=["success", "collision", "NE (m)", "end_reason"])  # fmt: skip
+    out.write_text(json.dumps(dict(**meta, rows=rows)))
+s = np.array([v[0] for v in rows.values()], float)
+print(f"{front_end}: SR {100 * s.mean():.1f} over {len(s)}")
