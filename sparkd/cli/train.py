@@ -123,6 +123,13 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         "object's colour with another name or its name with another colour (default 0; the "
         "recipe's `hard` data: 0.3)",
     )
+    p.add_argument(
+        "--det-height",
+        action="store_true",
+        help="detector stage: the net also reads each pixel's height above the floor (a fifth "
+        "input channel, `DetectorConfig.height`), from which an object's top, so its kind, reads "
+        "directly",
+    )
     p.set_defaults(func=run)
 
 
@@ -475,11 +482,14 @@ def _detector(args: argparse.Namespace, root: Path, ddir: Path) -> dict[str, Any
         )  # fmt: skip
         desc = {**desc, "held_out": held_desc}
     out = root / "detector"
+    from sparkd.models.detector import DetectorConfig
+
     det, meta = train_detector(
         train,
         _steps(args, "detector"),
         held=held,
         seed=args.seed,
+        cfg=DetectorConfig(height=args.det_height),
         state_path=state_file(out, ddir / "state"),
         resume=args.resume,
         progress=True,

@@ -256,3 +256,6 @@ def test_the_cli_stage_trains_a_loadable_detector(tmp_path: Path) -> None:
     assert "reusing" in again.stderr and "resumed at step 3" in again.stderr
     assert json.loads((out / "detector" / "train.json").read_text())["steps"] == 5
     assert _digest(shipped) == before, "--out elsewhere leaves the shipped detector alone"
+    tall = train("--steps", "2", "--det-height", "--out", str(tmp_path / "tall"))
+    assert tall.returncode == 0, tall.stderr
+    assert TargetDetector.load(str(tmp_path / "tall" / "detector")).cfg.height

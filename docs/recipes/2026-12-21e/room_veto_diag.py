@@ -31,6 +31,9 @@ vetoes: list = []
 
 
 class Recording(seeker_mod.Seeker):
+    def __init__(self, *a, **k):  # type: ignore[no-untyped-def]
+        super().__init__(*a, **{**k, "room_check": True})
+
     def other_room(self, xy):  # type: ignore[no-untyped-def]
         hit = super().other_room(xy)
         if hit:

@@ -1,7 +1,8 @@
 """SLOT_PACE=1.3 python docs/recipes/2026-12-21e/vln_eval.py FRONT_END N OFFSET OUT [SPLIT]
 
 As docs/recipes/2026-12-21d/vln_eval.py, with the planner's `slot_pace` from $SLOT_PACE (default: the
-shipped checkpoint's) and the seeker as shipped at the commit that runs it.
+shipped checkpoint's), the target detector from $DETECTOR (a checkpoint directory; default the
+shipped one) and the seeker as shipped at the commit that runs it.
 
 
 VLN `stream` in process (`sparkd.train.evaluate.run_vln`: 0.15 s prefill + 0.03 s per token,
@@ -43,14 +44,14 @@ reasoner, planner = VlmReasoner.load(), FlowPlanner.load()
 if os.environ.get("SLOT_PACE"):
     planner.slot_pace = float(os.environ["SLOT_PACE"])
 bridge = LatentBridge.load(str(asset_dir("bridge_label")) if seek else None)
-detector = TargetDetector.load() if seek else None
+detector = TargetDetector.load(os.environ.get("DETECTOR") or None) if seek else None
 rows: dict[str, list] = {}
 t0 = time.monotonic()
 for i, spec in enumerate(make_episodes("vln", split, n, seed_offset=off)):
     r, _ = run_vln(spec, reasoner, bridge, planner, detector=detector)
     rows[str(off + i)] = [int(r.success), int(r.collision), round(r.geodesic_end, 2), r.end_reason]
     print(episode_line(off + i, r), f"({time.monotonic() - t0:.0f} s)", flush=True)
-    meta = dict(mode=f"stream, front_end {front_end}, slot_pace {planner.slot_pace}", split=split, eval_s=round(time.monotonic() - t0, 1),
+    meta = dict(mode=f"stream, front_end {front_end}, slot_pace {planner.slot_pace}, detector {os.environ.get('DETECTOR') or 'shipped'}", split=split, eval_s=round(time.monotonic() - t0, 1),
                 columns=["success", "collision", "NE (m)", "end_reason"])  # fmt: skip
     out.write_text(json.dumps(dict(**meta, rows=rows)))
 s = np.array([v[0] for v in rows.values()], float)
