@@ -1,4 +1,5 @@
-"""PointNav pace: τ* executed faster along the same path (`retime`, `PlannerConfig.point_pace`)."""
+"""PointNav pace: τ* executed faster along the same path (`retime`, `PlannerConfig.point_pace`,
+and `slot_pace` for slot goals)."""
 
 from __future__ import annotations
 
@@ -70,3 +71,19 @@ def test_a_planner_config_with_a_bad_pace_is_refused() -> None:
     net = FlowPlannerNet(dataclasses.replace(TINY, point_pace=0.0))
     with pytest.raises(ValueError, match="point_pace"):
         FlowPlanner(net)
+
+
+def test_slot_pace_retimes_slot_goals_only() -> None:
+    torch.manual_seed(0)
+    net = FlowPlannerNet(dataclasses.replace(TINY, slot_pace=1.3))
+    planner = FlowPlanner(net, SafetyCritic(SafetyCriticNet(TINY_CRITIC)))
+    rgb, depth = obs()
+    slots = SlotGoal(np.zeros((TINY.n_slots, TINY.d), np.float32))
+    lang = planner.plan(rgb, depth, slots, n_candidates=4, seed=1)
+    np.testing.assert_allclose(lang.traj, retime(lang.candidates[lang.index], 1.3), atol=1e-6)
+    point = planner.plan(rgb, depth, PointGoal(np.array([3.0, 1.0])), n_candidates=4, seed=1)
+    assert np.array_equal(point.traj, point.candidates[point.index])  # point_pace is 1 here
+    none = planner.plan(rgb, depth, None, n_candidates=4, seed=1)
+    assert np.array_equal(none.traj, none.candidates[none.index])
+    with pytest.raises(ValueError, match="slot_pace"):
+        FlowPlanner(FlowPlannerNet(dataclasses.replace(TINY, slot_pace=-1.0)))
