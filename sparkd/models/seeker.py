@@ -5,7 +5,8 @@ robot's own map (`Explorer.map`) and into the target evidence (`TargetEvidence`,
 `TargetDetector` queried with the target the instruction names), and decides where to go:
 
 * while no cell's evidence reaches `GO`: the frontier search, biased to the instruction's stated
-  direction (`Explorer`);
+  direction (`Explorer`); cells that direction rules out never get evidence
+  (`TargetEvidence.restrict_to_direction`);
 * once one does: the own-map route to that estimate (the estimate itself within `DIRECT_M`); the
   estimate moves only `MOVE_M`, or for `MOVE_GAIN` more evidence;
 * within `ARRIVE_M` of it: "stop" if the detector was sure within the last `RECENT_S`, else the
@@ -16,6 +17,10 @@ waypoint (or "stop"), the target seen or not and on which side, the nearest pers
 of the robot's own depth, the distance to the estimate, the action. The reasoner teacher-forces
 it through the VLM (`VlmReasoner.generate(..., say=answer)`), so the planner is steered by the
 slots of the hidden states the VLM streams while saying it: no point goal crosses to the planner.
+
+Opt-in (`room_check`, off: its vetoes refuse the true target too often with the shipped
+detector, docs/models.md 2026-12-21 21:34): an estimate beside an object the instruction's room
+cannot hold (`RoomPrior`, counted on train scenes) is refuted.
 
 Nothing privileged: the instruction's text, the robot's own RGB-D and pose. Constants as fixed
 before the first run of the 2026-12-21b/c recipes (`evidence_seek.py`, `seek_stream.py`).
