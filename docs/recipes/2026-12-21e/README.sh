@@ -20,6 +20,8 @@ $PY $D/paired.py $R/seek_shipped_9370_2026-12-21e.json $R/seek_direction_9370_20
 # 3. The planner's slot pace 1.3 (paired with step 2)
 SLOT_PACE=1.3 $PY $D/vln_eval.py seek 80 9370 $R/seek_direction_pace13_9370_2026-12-21e.json
 SLOT_PACE=1.3 $PY $D/vln_eval.py seek 80 9450 $R/seek_direction_pace13_9450_2026-12-21e.json
+$PY $D/vln_eval.py seek 80 9530 $R/seek_direction_9530_2026-12-21e.json
+SLOT_PACE=1.3 $PY $D/vln_eval.py seek 80 9530 $R/seek_direction_pace13_9530_2026-12-21e.json
 
 # 4. The room check's vetoes (the script turns Seeker(room_check=True) on; 19 episodes were run)
 $PY $D/room_veto_diag.py 40 9290 $R/room_veto_diag_9290_2026-12-21e.json
