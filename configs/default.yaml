@@ -28,6 +28,7 @@ planner:
   max_slot_age_s: 2.0   # older slots count as no guidance
   route: true           # PointNav: steer toward a waypoint on the robot's own-map route
   recovery: true        # with route: follow that route for a while when the robot stalls
+  turn: false           # with route: turn in place while the route's waypoint lies behind
   variant: default      # shipped planner: default | fast (vector field distilled to width 64)
   checkpoint: null      # planner checkpoint folder (null = the shipped variant)
   critic_checkpoint: null  # safety critic checkpoint folder (null = shipped)

@@ -125,6 +125,7 @@ class PlannerSettings(Section):
     max_slot_age_s: float = Field(default=2.0, gt=0)
     route: bool = True  # point goals: plan along a route on the robot's own map (EgoMap)
     recovery: bool = True  # with route: follow the route for a while when the robot stalls
+    turn: bool = False  # with route: turn in place while the route's waypoint lies behind
     # the shipped planner to run: "default", or "fast" (a vector field of width 64 distilled
     # from it, `sparkd train distill`); `checkpoint` (a folder) takes precedence
     variant: Literal["default", "fast"] = "default"

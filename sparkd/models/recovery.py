@@ -114,6 +114,50 @@ class StallRecovery:
         return bool(d.min() < self.cfg.person_clear_m)
 
 
+@dataclass(frozen=True)
+class TurnConfig:
+    on_rad: float = float(np.pi / 2)  # the route's waypoint further off-heading than this…
+    off_rad: float = float(np.pi / 6)  # …turn in place until it is within this
+    horizon: int = 12  # points per trajectory (the planner's)
+
+
+class RouteTurn:
+    """A rotation shim (as Nav2's `RotationShimController`): with the route's waypoint behind the
+    robot, τ* is replaced by a turn in place towards it, until it lies ahead again.
+
+    The learned planner, given a point goal behind it, proposes short hesitant arcs: the robot
+    creeps at 0.1–0.3 m/s for seconds while it comes round, too fast to count as a stall. A turn
+    in place takes at most π / w_max (2 s) and sweeps no area a circular robot does not already
+    cover. Per episode: `reset`, then `step(pose, waypoint)` each plan → (H, 3) override or None.
+    """
+
+    def __init__(self, cfg: TurnConfig | None = None) -> None:
+        self.cfg = cfg or TurnConfig()
+        self._turning = False
+        self.turns = 0  # turns started (all episodes)
+
+    def reset(self) -> None:
+        self._turning = False
+
+    def step(self, pose: np.ndarray, waypoint: np.ndarray) -> np.ndarray | None:
+        c = self.cfg
+        dx, dy = float(waypoint[0] - pose[0]), float(waypoint[1] - pose[1])
+        if np.hypot(dx, dy) < 1e-6:
+            self._turning = False
+            return None
+        err = float((np.arctan2(dy, dx) - pose[2] + np.pi) % (2 * np.pi) - np.pi)
+        if not self._turning and abs(err) > c.on_rad:
+            self._turning = True
+            self.turns += 1
+        elif self._turning and abs(err) < c.off_rad:
+            self._turning = False
+        if not self._turning:
+            return None
+        traj = np.zeros((c.horizon, 3), np.float32)  # stay put, face the waypoint
+        traj[:, 2] = err
+        return traj
+
+
 def _to_robot_frame(pose: np.ndarray, path: np.ndarray) -> np.ndarray:
     """World (H, 2) points → robot-frame (H, 3) x, y, yaw (yaw along the path)."""
     c, s = np.cos(pose[2]), np.sin(pose[2])

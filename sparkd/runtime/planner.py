@@ -154,6 +154,7 @@ class PlannerOptions:
     euler_steps: int = 5  # J
     route: bool = True
     recovery: bool = True
+    turn: bool = False
     variant: str = "default"  # the shipped planner: "default" or "fast"
     checkpoint: str | None = None  # planner checkpoint folder (None = the shipped `variant`)
     critic_checkpoint: str | None = None
@@ -177,7 +178,7 @@ def main(comp: Component) -> None:
     from sparkd.models.egomap import EgoMap, EgoMapConfig
     from sparkd.models.obs import MotionHistory
     from sparkd.models.planner import FlowPlanner, PointGoal, SlotGoal
-    from sparkd.models.recovery import StallRecovery
+    from sparkd.models.recovery import RouteTurn, StallRecovery
 
     torch.manual_seed(0)  # a model without a shipped checkpoint is the same random one everywhere
 
@@ -186,6 +187,7 @@ def main(comp: Component) -> None:
     n_cand, steps = opts.n_candidates, opts.euler_steps
     use_route = opts.route
     use_recovery = use_route and opts.recovery
+    use_turn = use_route and opts.turn
     planner = FlowPlanner.load(opts.checkpoint, opts.critic_checkpoint, opts.variant)
     slots = comp.closing(SlotSource(comp))
     obs_feed = ObsFeed(comp)
@@ -193,6 +195,7 @@ def main(comp: Component) -> None:
     fov = float(dict(comp.cfg.get("sim", {})).get("fov_deg", 90.0))
     egomap = EgoMap(EgoMapConfig(fov_deg=fov))
     stall = StallRecovery()  # per episode with the map
+    shim = RouteTurn()  # per episode with the map
     map_episode: str | None = None
     comp.extra_values = lambda: {
         "models_loaded": 1.0,
@@ -203,6 +206,7 @@ def main(comp: Component) -> None:
         "route_unreachable": float(egomap.unreachable),
         "stall_recoveries": float(stall.triggered),
         "stall_recoveries_refused": float(stall.refused),
+        "route_turns": float(shim.turns),
     }
     assert comp.control is not None
     control = comp.control
@@ -260,10 +264,13 @@ def main(comp: Component) -> None:
                     map_episode = ctl.episode_id
                     egomap.reset(pose[:2], target)
                     stall.reset()
+                    shim.reset()
                 egomap.update(np.asarray(obs.depth, np.float32), pose, float(obs.stamp))
                 target = egomap.waypoint(pose)
                 if use_recovery:
                     rescue = stall.step(float(obs.stamp), pose, egomap)
+                if use_turn and rescue is None:
+                    rescue = shim.step(pose, target)
             goal = PointGoal(_robot_frame(obs.pose, (float(target[0]), float(target[1]))))
         else:
             got = slots.read(now, since=episode_start)

@@ -19,7 +19,7 @@ from sparkd.models.bridge import LatentBridge
 from sparkd.models.detector import TargetDetector
 from sparkd.models.egomap import EgoMap, EgoMapConfig
 from sparkd.models.planner import FlowPlanner, PlanResult, PointGoal, SlotGoal, retime
-from sparkd.models.recovery import RecoveryConfig, StallRecovery
+from sparkd.models.recovery import RecoveryConfig, RouteTurn, StallRecovery, TurnConfig
 from sparkd.models.vlm import VlmReasoner
 from sparkd.models.walkers import WalkerWatch, WatchConfig
 
@@ -72,9 +72,11 @@ def run_pointnav(
     world_settings: Any = None,
     recovery: RecoveryConfig | None = None,
     walkers: WatchConfig | None = None,
+    turn: TurnConfig | None = None,
 ) -> EpisodeResult:
     """`route`: steer the planner through waypoints on the robot's own map (`EgoMap`);
     `recovery` (with `route`): follow that route for a while when the robot stalls;
+    `turn` (with `route`): turn in place while the route's waypoint lies behind (`RouteTurn`);
     `walkers` (with `route`): keep τ* clear of tracked walkers closing in (`WalkerWatch`).
 
     `on_plan(world, obs, result, tick)`, called after every plan (diagnostics and data
@@ -93,6 +95,7 @@ def run_pointnav(
         egomap.reset(world.pose[:2], world.goal)
     stall = StallRecovery(recovery) if recovery is not None and egomap is not None else None
     watch = WalkerWatch(walkers) if walkers is not None and egomap is not None else None
+    shim = RouteTurn(turn) if turn is not None and egomap is not None else None
     tick = 0
     traj = None
     while not world.done:
@@ -106,9 +109,11 @@ def run_pointnav(
                     world.stop()
                     break
                 obs = world.observe()
+                wp = world.goal
                 if egomap is not None:
                     egomap.update(obs.depth, world.pose, world.time)
-                    g = world_to_robot(world.pose, egomap.waypoint(world.pose))
+                    wp = egomap.waypoint(world.pose)
+                    g = world_to_robot(world.pose, wp)
                 prev_depth, ego = history.previous(world.time, world.pose)
                 history.push(world.time, obs.depth, world.pose)
                 res = planner.plan(
@@ -128,10 +133,15 @@ def run_pointnav(
                     pick = watch.choose(traj, cands, res.scores, world.pose, world.time, g, egomap)
                     if pick is not None:
                         traj = pick
+                rescue = None
                 if stall is not None and egomap is not None:
                     rescue = stall.step(world.time, world.pose, egomap)
                     if rescue is not None:
                         traj = rescue
+                if shim is not None and rescue is None:
+                    spin = shim.step(world.pose, wp)
+                    if spin is not None:
+                        traj = spin
                 if on_plan is not None:
                     override = on_plan(world, obs, res, tick)
                     if world.done:  # the hook ended the episode

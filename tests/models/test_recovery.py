@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from sparkd.models.egomap import EgoMap, EgoMapConfig
-from sparkd.models.recovery import RecoveryConfig, StallRecovery
+from sparkd.models.recovery import RecoveryConfig, RouteTurn, StallRecovery
 
 
 def walled_map(person: bool = False) -> EgoMap:
@@ -74,3 +74,50 @@ def test_no_recovery_beside_a_person_unless_pressed_or_without_a_route() -> None
     fresh = walled_map()  # no route searched yet
     assert all(blind.step(0.1 * k, pose, fresh) is None for k in range(40))
     assert blind.refused > 0
+
+
+def test_the_turn_shim_turns_in_place_until_the_waypoint_lies_ahead() -> None:
+    shim = RouteTurn()
+    cfg = shim.cfg
+    pose = np.array([1.0, 2.0, 0.0])
+    assert shim.step(pose, np.array([3.0, 2.5])) is None  # ahead: the planner's τ* stands
+    assert shim.step(pose, np.array([1.5, 4.0])) is None  # 76° off: not yet behind
+    out = shim.step(pose, np.array([0.0, 2.5]))  # 153° to the left
+    assert out is not None and shim.turns == 1
+    assert out.shape == (cfg.horizon, 3)
+    assert np.allclose(out[:, :2], 0.0)  # it stays where it is…
+    assert np.allclose(out[:, 2], np.arctan2(0.5, -1.0), atol=1e-5)  # …facing the waypoint
+    # hysteresis: having turned to 60° off it keeps turning; within off_rad it hands back
+    turned = np.array([1.0, 2.0, np.arctan2(0.5, -1.0) - np.radians(60.0)])
+    assert shim.step(turned, np.array([0.0, 2.5])) is not None and shim.turns == 1
+    done = np.array([1.0, 2.0, np.arctan2(0.5, -1.0) - 0.5 * cfg.off_rad])
+    assert shim.step(done, np.array([0.0, 2.5])) is None
+    shim.step(pose, np.array([0.0, 2.5]))
+    shim.reset()  # a new episode forgets the turn in progress
+    assert shim.step(turned, np.array([0.0, 2.5])) is None and shim.turns == 2
+
+
+def test_the_robot_executes_the_shims_turn_in_place() -> None:
+    """The real world's tracker and robot: a waypoint behind the robot is faced within the time
+    a turn at w_max takes (plus spin-up), with the robot where it was."""
+    from sparkd.sim.episodes import make_episodes
+    from sparkd.sim.world import World
+
+    spec = make_episodes("pointnav", "train", 1, seed_offset=3)[0]
+    world = World(spec)
+    start = world.pose
+    behind = start[:2] - 2.0 * np.array([np.cos(start[2]), np.sin(start[2])])
+    shim = RouteTurn()
+    w_max = world.robot.settings.w_max
+    steps = 0
+    while steps < 200:
+        out = shim.step(world.pose, behind)
+        if out is None:
+            break
+        world.step(out)
+        steps += 1
+    assert shim.turns == 1 and steps > 0
+    assert steps * world.settings.sim.dt <= np.pi / w_max + 1.0
+    assert np.hypot(*(world.pose[:2] - start[:2])) < 0.02
+    err = np.arctan2(*(behind - world.pose[:2])[::-1]) - world.pose[2]
+    assert abs((err + np.pi) % (2 * np.pi) - np.pi) < shim.cfg.off_rad

@@ -257,6 +257,7 @@ def test_pointnav_s1_plans_along_its_own_map(daemon: Daemon) -> None:
     assert searches >= 1, [x for x in text.splitlines() if "component_value" in x]
     assert f"sparkd_component_value{{{value.format('slot_barrier_timeouts')}}}" in text
     assert f"sparkd_component_value{{{value.format('stall_recoveries')}}}" in text
+    assert f"sparkd_component_value{{{value.format('route_turns')}}}" in text
 
 
 def _run_to_end(daemon: Daemon, req: dict[str, Any]) -> dict[str, Any]:
