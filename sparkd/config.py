@@ -160,6 +160,9 @@ class ReasonerSettings(Section):
     # (shipped `bridge_label` unless bridge_checkpoint is set); embedded backend only
     front_end: Literal["vlm", "seek"] = "vlm"
     detector_checkpoint: Path | None = None  # seek: None = the shipped target detector
+    # seek: refuse to stop at an object whose measured top does not fit the target's name
+    # (`sparkd.models.extent`, the seeker's `size_check`)
+    seek_size_check: bool = False
 
     @field_validator("stream_layers")
     @classmethod

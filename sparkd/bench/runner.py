@@ -343,7 +343,7 @@ def models_in_use() -> dict[str, str]:
     `SPARKD_PLANNER__*` / `SPARKD_REASONER__*` variables). planner: "default", "fast" or
     "checkpoint:PATH"; reasoner: "shipped", or the checkpoints that replace the shipped ones
     ("vlm:PATH", "hf:PATH", "bridge:PATH", "meanpool:PATH", "front_end:seek", "detector:PATH",
-    comma-separated)."""
+    "seek_size_check", comma-separated)."""
     from sparkd.config import resolve_config
 
     cfg = resolve_config()
@@ -359,6 +359,8 @@ def models_in_use() -> dict[str, str]:
         parts.append(f"front_end:{r.front_end}")
         if r.detector_checkpoint is not None:
             parts.append(f"detector:{r.detector_checkpoint}")
+        if r.seek_size_check:
+            parts.append("seek_size_check")
     return {
         "planner": f"checkpoint:{p.checkpoint}" if p.checkpoint is not None else p.variant,
         "reasoner": ",".join(parts) or "shipped",

@@ -22,6 +22,12 @@ Opt-in (`room_check`, off: its vetoes refuse the true target too often with the 
 detector, docs/models.md 2026-12-21 21:34): an estimate beside an object the instruction's room
 cannot hold (`RoomPrior`, counted on train scenes) is refuted.
 
+`size_check` (2026-12-22): every frame in which the detector sees the target within `MEASURE_M`
+measures the top of what it found (`sparkd.models.extent.measure`, from the robot's own depth);
+at the stop, the measurements of the estimate's object must fit the target's name
+(`SizePrior.check`, tops counted on train scenes), else the estimate is refuted and the search
+goes on — a green plant (1.3 m) is not the green couch (0.85 m).
+
 Nothing privileged: the instruction's text, the robot's own RGB-D and pose. Constants as fixed
 before the first run of the 2026-12-21b/c recipes (`evidence_seek.py`, `seek_stream.py`).
 """
@@ -37,6 +43,7 @@ from sparkd.models.detector import Query, QueryError, TargetDetector
 from sparkd.models.egomap import EgoMap, EgoMapConfig
 from sparkd.models.evidence import TargetEvidence
 from sparkd.models.explorer import Explorer
+from sparkd.models.extent import Extent, SizePrior, measure
 from sparkd.models.reasoning import ReasoningLabels
 from sparkd.models.rooms import RoomPrior
 from sparkd.sim.instructions import stated_direction, target_phrase, target_room
@@ -51,6 +58,13 @@ FAR_M = 10.0  # the answer's goal distance while there is no estimate
 CONTEXT_S = 0.5  # the room check's period: the objects the named room cannot hold
 CONTEXT_M, OWN_M = 3.5, 1.0  # such an object this near an estimate (not this near: itself)
 CONTEXT_GO = GO  # ... with this much evidence refutes it
+MEASURE_M = 3.5  # the size check measures the target only this near (~11 cm a pixel)
+SAME_M = 1.0  # a measurement this near the estimate is of the estimate's object
+
+
+@functools.cache
+def shipped_size_prior() -> SizePrior:
+    return SizePrior.load()
 
 
 @functools.cache
@@ -71,16 +85,21 @@ class Seeker:
         direction_filter: bool = True,
         room_check: bool = False,
         room_prior: RoomPrior | None = None,
+        size_check: bool = False,
+        size_prior: SizePrior | None = None,
     ) -> None:
         """`direction_filter`: no target where the instruction's stated direction says it is
         not; `room_check`: refuse an estimate beside an object the named room cannot hold
-        (`room_prior`, default the shipped `RoomPrior`)."""
+        (`room_prior`, default the shipped `RoomPrior`); `size_check`: refuse to stop at an
+        object whose measured top does not fit the target's name (`size_prior`, default the
+        shipped `SizePrior`)."""
         phrase = target_phrase(instruction)
         if phrase is None:
             raise QueryError(f"no target object found in the instruction {instruction!r}")
         self.query = detector.query(phrase)
         self.phrase = phrase
         self.det = detector
+        self.fov_deg = fov_deg
         pose = np.asarray(start_pose, np.float64)
         self.explorer = Explorer(fov_deg)
         self.explorer.reset(pose[:2])
@@ -100,6 +119,9 @@ class Seeker:
         self.context_ev = TargetEvidence(pose[:2], fov_deg, detector.cfg.pos_weight)
         self.last_context = -math.inf
         self.room_vetoes = 0
+        self.sizes = (size_prior or shipped_size_prior()) if size_check else None
+        self.measured: list[tuple[np.ndarray, Extent]] = []  # (world xy, extent) of the target
+        self.size_vetoes = 0
         self.est: np.ndarray | None = None
         self.route: EgoMap | None = None
         self.last_sure = -math.inf
@@ -126,12 +148,30 @@ class Seeker:
         self.color_score[det.color] = self.color_score.get(det.color, 0.0) + det.visible
         if self.evidence.update(pose, depth, det.visible, det.blocks):
             self.last_sure = t
+        if self.sizes is not None and det.visible > 0.5:
+            self._measure(pose, depth, det.blocks)
         if self.context and t >= self.last_context + CONTEXT_S - 1e-6:
             self.last_context = t
             other = self.det.detect_any(rgb, depth, self.context)
             self.context_ev.update(pose, depth, other.visible, other.blocks)
         self._decide(pose, depth, t)
         return True
+
+    def _measure(self, pose: np.ndarray, depth: np.ndarray, blocks: np.ndarray) -> None:
+        e = measure(depth, blocks, self.fov_deg)
+        if e is None or e.depth_m > MEASURE_M:
+            return
+        c, s = math.cos(pose[2]), math.sin(pose[2])
+        xy = pose[:2] + np.array([c * e.depth_m - s * e.lateral_m, s * e.depth_m + c * e.lateral_m])
+        self.measured.append((xy, e))
+
+    def size_fits(self, xy: np.ndarray) -> bool | None:
+        """Do the measurements of the object at `xy` fit the target's name (None: no check, too
+        few measurements, or a name not judged)?"""
+        if self.sizes is None:
+            return None
+        near = [e for p, e in self.measured if float(np.hypot(*(p - xy))) <= SAME_M]
+        return self.sizes.check(self.query.name, near)
 
     def other_room(self, xy: np.ndarray) -> bool:
         """Does an object the named room cannot hold stand within CONTEXT_M of `xy` (not
@@ -173,11 +213,15 @@ class Seeker:
         if self.route is not None and est is not None:
             self.route.update(depth, pose, t)
             if float(np.hypot(*(pose[:2] - est))) < ARRIVE_M:
-                if t - self.last_sure <= RECENT_S:
+                sure = t - self.last_sure <= RECENT_S
+                if sure and self.size_fits(est) is not False:
                     self.stop = True
                     return
                 ev.refute(est)
-                self.refuted += 1
+                if sure:
+                    self.size_vetoes += 1
+                else:
+                    self.refuted += 1
                 self.est = est = self.route = None
         if self.route is None or est is None:
             wp = self.explorer.waypoint(pose, self.head)

@@ -101,11 +101,13 @@ class Reasoner:
                 )
             self.detector = TargetDetector.load(rcfg.get("detector_checkpoint"))
             self.fov_deg = float(dict(comp.cfg.get("sim", {})).get("fov_deg", FOV_DEG))
+            self.size_check = bool(rcfg.get("seek_size_check", False))
             xattn_path = xattn_path or str(asset_dir("bridge_label"))
         self.seeker: Any = None  # the episode's Seeker (front_end seek)
         self._seeker_episode = ""
         self.seek_no_target = 0  # episodes whose instruction names no target the seeker knows
-        self._seek_past = {"refuted": 0, "room_vetoes": 0}  # of the seekers of past episodes
+        # of the seekers of past episodes
+        self._seek_past = {"refuted": 0, "room_vetoes": 0, "size_vetoes": 0}
         self.say_refused = 0  # front-end answers with a word outside the VLM's vocabulary
         self._bridge_paths = {
             "xattn": xattn_path,
@@ -193,7 +195,13 @@ class Reasoner:
                 for k in self._seek_past:
                     self._seek_past[k] += getattr(self.seeker, k)
             try:
-                self.seeker = Seeker(instr.text, self.detector, np.asarray(obs.pose), self.fov_deg)
+                self.seeker = Seeker(
+                    instr.text,
+                    self.detector,
+                    np.asarray(obs.pose),
+                    self.fov_deg,
+                    size_check=self.size_check,
+                )
             except QueryError as e:
                 self.seek_no_target += 1
                 self.seeker = None
@@ -202,8 +210,9 @@ class Reasoner:
             self.seeker.step(obs.pose, obs.rgb, obs.depth, float(obs.stamp))
 
     def seek_count(self, what: str) -> int:
-        """Estimates the seekers refused over all episodes: `refuted` (not sure on arrival) or
-        `room_vetoes` (beside an object the named room cannot hold)."""
+        """Estimates the seekers refused over all episodes: `refuted` (not sure on arrival),
+        `room_vetoes` (beside an object the named room cannot hold) or `size_vetoes` (sure, but
+        of another size than the target's name)."""
         now = getattr(self.seeker, what) if self.seeker is not None else 0
         return self._seek_past[what] + int(now)
 
@@ -411,6 +420,7 @@ def main(comp: Component) -> None:
         "seek_no_target": float(r.seek_no_target),
         "seek_refuted": float(r.seek_count("refuted")),
         "seek_room_vetoes": float(r.seek_count("room_vetoes")),
+        "seek_size_vetoes": float(r.seek_count("size_vetoes")),
         "say_refused": float(r.say_refused),
     }
     for now in comp.ticks(0.01):

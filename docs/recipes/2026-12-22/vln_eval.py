@@ -1,0 +1,71 @@
+"""SIZE_CHECK=1 python docs/recipes/2026-12-22/vln_eval.py FRONT_END N OFFSET OUT [SPLIT]
+
+As docs/recipes/2026-12-21e/vln_eval.py, and with $SIZE_CHECK=1 the seeker's size check on
+(`Seeker(..., size_check=True)`; default: the seeker as shipped at the commit that runs it). The
+per-episode rows also count the seeker's size vetoes.
+
+
+VLN `stream` in process (`sparkd.train.evaluate.run_vln`: 0.15 s prefill + 0.03 s per token,
+cycles back to back, idealized otherwise) on N episodes of SPLIT (default val) from OFFSET, with
+the shipped models and the reasoner's answer said by FRONT_END:
+
+* `vlm`: the VLM's own decoding, with the shipped bridge (the shipped `stream`);
+* `seek`: the seek front-end of `sparkd.models.seeker` (shipped target detector, evidence on the
+  own map, frontier search), teacher-forced through the shipped VLM, with the shipped
+  `bridge_label` (what `reasoner.front_end: seek` runs in the daemon).
+
+Writes OUT (JSON: per-episode [success, collision, NE, end_reason]) after every episode.
+"""
+
+import json
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import torch
+
+import sparkd.models.seeker as seeker_mod
+from sparkd.models.bridge import LatentBridge
+from sparkd.models.checkpoint import asset_dir
+from sparkd.models.detector import TargetDetector
+from sparkd.models.planner import FlowPlanner
+from sparkd.models.vlm import VlmReasoner
+from sparkd.sim.episodes import make_episodes
+from sparkd.train.evaluate import episode_line, run_vln
+
+torch.set_num_threads(1)
+front_end, n, off, out = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), Path(sys.argv[4])
+split = sys.argv[5] if len(sys.argv) > 5 else "val"
+if front_end not in ("vlm", "seek"):
+    raise SystemExit(f"FRONT_END must be vlm or seek, got {front_end!r}")
+seek = front_end == "seek"
+reasoner, planner = VlmReasoner.load(), FlowPlanner.load()
+if os.environ.get("SLOT_PACE"):
+    planner.slot_pace = float(os.environ["SLOT_PACE"])
+bridge = LatentBridge.load(str(asset_dir("bridge_label")) if seek else None)
+detector = TargetDetector.load(os.environ.get("DETECTOR") or None) if seek else None
+size = os.environ.get("SIZE_CHECK") == "1"
+made: list = []
+
+
+class Seeker(seeker_mod.Seeker):
+    def __init__(self, *a, **k):  # type: ignore[no-untyped-def]
+        super().__init__(*a, **({"size_check": True} | k) if size else k)
+        made.append(self)
+
+
+seeker_mod.Seeker = Seeker  # type: ignore[misc]
+rows: dict[str, list] = {}
+t0 = time.monotonic()
+for i, spec in enumerate(make_episodes("vln", split, n, seed_offset=off)):
+    r, _ = run_vln(spec, reasoner, bridge, planner, detector=detector)
+    vetoes = made[-1].size_vetoes if made else 0
+    rows[str(off + i)] = [int(r.success), int(r.collision), round(r.geodesic_end, 2), r.end_reason, vetoes]
+    print(episode_line(off + i, r), f"size_vetoes {vetoes}", f"({time.monotonic() - t0:.0f} s)", flush=True)
+    meta = dict(mode=f"stream, front_end {front_end}, slot_pace {planner.slot_pace}, detector {os.environ.get('DETECTOR') or 'shipped'}, size_check {size}", split=split, eval_s=round(time.monotonic() - t0, 1),
+                columns=["success", "collision", "NE (m)", "end_reason", "size_vetoes"])  # fmt: skip
+    out.write_text(json.dumps(dict(**meta, rows=rows)))
+s = np.array([v[0] for v in rows.values()], float)
+print(f"{front_end}: SR {100 * s.mean():.1f} over {len(s)}")
