@@ -67,8 +67,10 @@ def seek_benchmark(min_steps: int = 300) -> dict[str, dict[str, float]]:
     """The seek front-end's cost per observation (`Seeker.step`: detector, evidence, own map,
     search / approach decisions) on the frames of val VLN episodes driven by the pathfollower
     (a step every 0.1 s), for instructions that name the target's colour (one query) and bare
-    names (every colour in one batch); and `Seeker.answer`."""
+    names (every colour in one batch); `Seeker.answer`; and the size check's `measure` on the
+    frames in which the detector sees the target."""
     from sparkd.models.detector import TargetDetector
+    from sparkd.models.extent import measure
     from sparkd.models.seeker import Seeker
     from sparkd.sim.controllers import make_controller
     from sparkd.sim.episodes import make_episodes
@@ -78,6 +80,7 @@ def seek_benchmark(min_steps: int = 300) -> dict[str, dict[str, float]]:
     det = TargetDetector.load()
     ts: dict[str, list[float]] = {"colour": [], "bare": []}
     answers: list[float] = []
+    sizes: list[float] = []
     for spec in make_episodes("vln", "val", 40):
         kind = "colour" if target_phrase(spec.instruction) == spec.target_object else "bare"
         if len(ts[kind]) >= min_steps:
@@ -98,14 +101,20 @@ def seek_benchmark(min_steps: int = 300) -> dict[str, dict[str, float]]:
                 t0 = time.perf_counter()
                 seeker.answer(world.pose)
                 answers.append(time.perf_counter() - t0)
+                visible, blocks = seeker.seen
+                if visible > 0.5:
+                    t0 = time.perf_counter()
+                    measure(obs.depth, blocks)
+                    sizes.append(time.perf_counter() - t0)
                 traj = ctrl.plan(world)
             world.step(traj)
         if all(len(v) >= min_steps for v in ts.values()):
             break
     out = {}
-    for kind, v in (*ts.items(), ("answer", answers)):
+    named = {f"seek front-end step ({k})": v for k, v in ts.items()}
+    named |= {"seek front-end answer": answers, "seek size check: measure one frame": sizes}
+    for name, v in named.items():
         a = np.asarray(v) * 1e3
-        name = "seek front-end answer" if kind == "answer" else f"seek front-end step ({kind})"
         out[name] = {
             "p50_ms": float(np.percentile(a, 50)),
             "p99_ms": float(np.percentile(a, 99)),

@@ -46,7 +46,7 @@ reasoner:
   front_end: vlm        # vlm: the VLM says its own answer | seek: the detector + search front-end
                         # says it, teacher-forced through the VLM (embedded only; docs/models.md)
   detector_checkpoint: null  # seek: null = the shipped target detector
-  seek_size_check: false  # seek: no stop at an object whose measured top does not fit the name
+  seek_size_check: true   # seek: no stop at an object whose measured top does not fit the name
 latency:
   model: zero           # zero | measured | profile:NAME (configs/latency/NAME.yaml)
   scale: 1.0            # multiplies measured costs

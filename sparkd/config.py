@@ -162,7 +162,7 @@ class ReasonerSettings(Section):
     detector_checkpoint: Path | None = None  # seek: None = the shipped target detector
     # seek: refuse to stop at an object whose measured top does not fit the target's name
     # (`sparkd.models.extent`, the seeker's `size_check`)
-    seek_size_check: bool = False
+    seek_size_check: bool = True
 
     @field_validator("stream_layers")
     @classmethod

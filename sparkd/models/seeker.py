@@ -22,14 +22,16 @@ Opt-in (`room_check`, off: its vetoes refuse the true target too often with the 
 detector, docs/models.md 2026-12-21 21:34): an estimate beside an object the instruction's room
 cannot hold (`RoomPrior`, counted on train scenes) is refuted.
 
-`size_check` (2026-12-22): every frame in which the detector sees the target within `MEASURE_M`
-measures the top of what it found (`sparkd.models.extent.measure`, from the robot's own depth);
-at the stop, the measurements of the estimate's object must fit the target's name
+`size_check` (on by default since 2026-12-22: +3.1 [+0.6, +6.2] SR over 160 paired fresh val
+episodes, no true target refused): every frame in which the detector sees the target within
+`MEASURE_M` measures the top of what it found (`sparkd.models.extent.measure`, from the robot's
+own depth); at the stop, the measurements of the estimate's object must fit the target's name
 (`SizePrior.check`, tops counted on train scenes), else the estimate is refuted and the search
 goes on — a green plant (1.3 m) is not the green couch (0.85 m).
 
 Nothing privileged: the instruction's text, the robot's own RGB-D and pose. Constants as fixed
-before the first run of the 2026-12-21b/c recipes (`evidence_seek.py`, `seek_stream.py`).
+before the first run of the 2026-12-21b/c recipes (`evidence_seek.py`, `seek_stream.py`); the
+size check's in `sparkd.models.extent`, chosen on val views (docs/models.md, 2026-12-22).
 """
 
 from __future__ import annotations
@@ -85,7 +87,7 @@ class Seeker:
         direction_filter: bool = True,
         room_check: bool = False,
         room_prior: RoomPrior | None = None,
-        size_check: bool = False,
+        size_check: bool = True,
         size_prior: SizePrior | None = None,
     ) -> None:
         """`direction_filter`: no target where the instruction's stated direction says it is

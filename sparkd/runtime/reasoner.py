@@ -101,7 +101,7 @@ class Reasoner:
                 )
             self.detector = TargetDetector.load(rcfg.get("detector_checkpoint"))
             self.fov_deg = float(dict(comp.cfg.get("sim", {})).get("fov_deg", FOV_DEG))
-            self.size_check = bool(rcfg.get("seek_size_check", False))
+            self.size_check = bool(rcfg.get("seek_size_check", True))
             xattn_path = xattn_path or str(asset_dir("bridge_label"))
         self.seeker: Any = None  # the episode's Seeker (front_end seek)
         self._seeker_episode = ""
