@@ -123,24 +123,16 @@ class SizePrior:
         progress: Callable[[int], None] | None = None,
     ) -> SizePrior:
         """Count the distinct scenes of the first `episodes` VLN episodes of `split` (train only)."""
-        from sparkd.sim.config import SimSettings
-        from sparkd.sim.episodes import make_episodes
-        from sparkd.sim.scenes import make_scene
+        from sparkd.models.rooms import train_scenes
 
         if split != "train":
             raise ValueError(f"the size prior is counted on the train split only, not {split!r}")
-        sim = SimSettings()
-        seen: set[tuple[str, int]] = set()
         objects: list[tuple[str, float, float, float]] = []
-        for spec in make_episodes("vln", split, episodes):
-            key = (spec.scene_kind, spec.scene_seed)
-            if key not in seen:
-                seen.add(key)
-                scene = make_scene(spec.scene_kind, spec.scene_seed, sim)
-                objects += [(o.name, o.height, *map(float, o.size)) for o in scene.objects]
-            if progress is not None:
-                progress(1)
-        return cls.from_objects(objects, len(seen))
+        n = 0
+        for scene in train_scenes(episodes, progress):  # one at a time: scenes are large
+            n += 1
+            objects += [(o.name, o.height, *map(float, o.size)) for o in scene.objects]
+        return cls.from_objects(objects, n)
 
     @classmethod
     def from_objects(

@@ -11,15 +11,34 @@ an object no dining area of the train scenes ever held (a bed, a couch, a fridge
 from __future__ import annotations
 
 import json
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from sparkd.models.checkpoint import ASSETS
 
 ASSET = "room_prior.json"
 ALLOWED_SPLITS = ("train",)
 STRUCTURE = frozenset({"door", "window", "pillar"})  # parts of the building, not furniture
+
+
+def train_scenes(episodes: int, progress: Callable[[int], None] | None = None) -> Iterator[Any]:
+    """The distinct scenes of the first `episodes` VLN episodes of the train split, each once
+    (`progress(1)` per episode): what the priors here and in `sparkd.models.extent` count."""
+    from sparkd.sim.config import SimSettings
+    from sparkd.sim.episodes import make_episodes
+    from sparkd.sim.scenes import make_scene
+
+    sim = SimSettings()
+    seen: set[tuple[str, int]] = set()
+    for spec in make_episodes("vln", "train", episodes):
+        key = (spec.scene_kind, spec.scene_seed)
+        if key not in seen:
+            seen.add(key)
+            yield make_scene(spec.scene_kind, spec.scene_seed, sim)
+        if progress is not None:
+            progress(1)
 
 
 @dataclass(frozen=True)
@@ -37,24 +56,14 @@ class RoomPrior:
     ) -> RoomPrior:
         """Count the distinct scenes of the first `episodes` VLN episodes of `split` (train
         only)."""
-        from sparkd.sim.config import SimSettings
-        from sparkd.sim.episodes import make_episodes
-        from sparkd.sim.scenes import make_scene
-
         if split not in ALLOWED_SPLITS:
             raise ValueError(f"the room prior is counted on {ALLOWED_SPLITS} only, not {split!r}")
-        sim = SimSettings()
-        seen: set[tuple[str, int]] = set()
         objects: list[tuple[str, str, str]] = []  # (room, name, colour)
-        for spec in make_episodes("vln", split, episodes):
-            key = (spec.scene_kind, spec.scene_seed)
-            if key not in seen:
-                seen.add(key)
-                scene = make_scene(spec.scene_kind, spec.scene_seed, sim)
-                objects += [(o.room, o.name, o.color) for o in scene.objects]
-            if progress is not None:
-                progress(1)
-        return cls.from_objects(objects, len(seen))
+        n = 0
+        for scene in train_scenes(episodes, progress):  # one at a time: scenes are large
+            n += 1
+            objects += [(o.room, o.name, o.color) for o in scene.objects]
+        return cls.from_objects(objects, n)
 
     @classmethod
     def from_objects(cls, objects: Iterable[tuple[str, str, str]], scenes: int) -> RoomPrior:
