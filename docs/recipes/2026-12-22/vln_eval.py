@@ -1,7 +1,8 @@
-"""SIZE_CHECK=1 python docs/recipes/2026-12-22/vln_eval.py FRONT_END N OFFSET OUT [SPLIT]
+"""SIZE_CHECK=0|1 python docs/recipes/2026-12-22/vln_eval.py FRONT_END N OFFSET OUT [SPLIT]
 
-As docs/recipes/2026-12-21e/vln_eval.py, and with $SIZE_CHECK=1 the seeker's size check on
-(`Seeker(..., size_check=True)`; default: the seeker as shipped at the commit that runs it). The
+As docs/recipes/2026-12-21e/vln_eval.py, with the seeker's size check forced on ($SIZE_CHECK=1)
+or off ($SIZE_CHECK=0); unset, the seeker as shipped at the commit that runs it (the check is on
+by default since 2026-12-22; the session's runs were made before, where unset meant off). The
 per-episode rows also count the seeker's size vetoes.
 
 
@@ -46,13 +47,15 @@ if os.environ.get("SLOT_PACE"):
     planner.slot_pace = float(os.environ["SLOT_PACE"])
 bridge = LatentBridge.load(str(asset_dir("bridge_label")) if seek else None)
 detector = TargetDetector.load(os.environ.get("DETECTOR") or None) if seek else None
-size = os.environ.get("SIZE_CHECK") == "1"
+force = os.environ.get("SIZE_CHECK")
+if force not in (None, "0", "1"):
+    raise SystemExit(f"SIZE_CHECK must be 0 or 1, got {force!r}")
 made: list = []
 
 
 class Seeker(seeker_mod.Seeker):
     def __init__(self, *a, **k):  # type: ignore[no-untyped-def]
-        super().__init__(*a, **({"size_check": True} | k) if size else k)
+        super().__init__(*a, **({"size_check": force == "1"} | k) if force else k)
         made.append(self)
 
 
@@ -64,7 +67,7 @@ for i, spec in enumerate(make_episodes("vln", split, n, seed_offset=off)):
     vetoes = made[-1].size_vetoes if made else 0
     rows[str(off + i)] = [int(r.success), int(r.collision), round(r.geodesic_end, 2), r.end_reason, vetoes]
     print(episode_line(off + i, r), f"size_vetoes {vetoes}", f"({time.monotonic() - t0:.0f} s)", flush=True)
-    meta = dict(mode=f"stream, front_end {front_end}, slot_pace {planner.slot_pace}, detector {os.environ.get('DETECTOR') or 'shipped'}, size_check {size}", split=split, eval_s=round(time.monotonic() - t0, 1),
+    meta = dict(mode=f"stream, front_end {front_end}, slot_pace {planner.slot_pace}, detector {os.environ.get('DETECTOR') or 'shipped'}, size_check {force or 'shipped'}", split=split, eval_s=round(time.monotonic() - t0, 1),
                 columns=["success", "collision", "NE (m)", "end_reason", "size_vetoes"])  # fmt: skip
     out.write_text(json.dumps(dict(**meta, rows=rows)))
 s = np.array([v[0] for v in rows.values()], float)
