@@ -121,14 +121,15 @@ def test_the_vlm_stop_ends_a_slot_method_episode(tmp_path: Path) -> None:
 def test_the_seek_front_end_through_components(tmp_path: Path) -> None:
     """`--front-end seek`: the reasoner process's seeker says every answer, the VLM streams it
     teacher-forced and the planner follows the label bridge's slots. On test episode 200000 it
-    reaches the target and its own "stop" ends the episode; the rows name the front-end, and a
-    rerun into the same --out with the VLM's own answers is refused, not mixed."""
+    reaches the target and its own "stop" ends the episode; the rows name the front-end (and its
+    size check), and a rerun into the same --out with the VLM's own answers is refused, not
+    mixed."""
     out = tmp_path / "seek"
     _bench(
         out, "--task", "vln", "--methods", "stream", "--modes", "idealized", "--front-end", "seek"
     )
     (row,) = _check_rows(out, {("vln", "stream", "idealized")})
-    assert row["reasoner"] == "front_end:seek"
+    assert row["reasoner"] == "front_end:seek,seek_size_check"  # the size check is on by default
     assert row["end_reason"] == "stop" and row["SR"] == 100.0 and row["NE"] <= 3.0
     cmd = [sys.executable, "-m", "sparkd", "bench", "--out", str(out), "--no-progress",
            "--episodes", "1", "--task", "vln", "--methods", "stream", "--modes", "idealized"]  # fmt: skip
