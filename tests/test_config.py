@@ -146,6 +146,11 @@ def test_the_seek_front_end_is_a_reasoner_option() -> None:
     assert resolve_config().reasoner.front_end == "vlm"  # opt-in
     cfg = resolve_config(overrides={"reasoner.front_end": "seek"})
     assert cfg.reasoner.front_end == "seek" and cfg.reasoner.detector_checkpoint is None
+    assert cfg.reasoner.seek_size_check  # on by default (docs/models.md, 2026-12-22)
+    off = resolve_config(
+        overrides={"reasoner.front_end": "seek", "reasoner.seek_size_check": False}
+    )
+    assert not off.reasoner.seek_size_check
     with pytest.raises(ConfigError, match="'vlm' or 'seek'"):
         resolve_config(overrides={"reasoner.front_end": "seak"})
     hf = {"reasoner.backend": "hf", "reasoner.model_path": "/m", "reasoner.bridge_checkpoint": "/b"}
