@@ -1,6 +1,7 @@
 """Model performance: planner cycle (the default and the fast planner), VLM prefill/decode, streaming overhead, bridge vs prefix, the
 s1 own-map route (EgoMap update + waypoint per plan, replayed over a real val episode), the
-stall recovery's rescue trajectory and the seek front-end's step per observation.
+stall recovery's rescue trajectory, the seek front-end's step per observation and the slot
+turn's intent probe per plan.
 
     python benchmarks/models.py [--json PATH] [--repeats N]
 
@@ -257,6 +258,15 @@ def main() -> int:
         res[f"bridge xattn k={k}"] = timeit(lambda h=h: bridge(h), args.repeats)
     res.update(route_benchmark())
     res.update(seek_benchmark())
+    try:  # the planner's turn in place for slot goals: the intent probe on one slot set
+        from sparkd.models.checkpoint import asset_dir
+        from sparkd.models.intent import IntentProbe, SlotTurn
+
+        shim = SlotTurn(IntentProbe.load(asset_dir("intent_label")))
+        s = rng.normal(size=planner.slot_shape).astype(np.float32)
+        res["slot turn: intent probe + shim, one plan"] = timeit(lambda: shim.step(s), args.repeats)
+    except FileNotFoundError:
+        print("no shipped intent probe (python -m sparkd.train.intent): slot turn not timed")
     print(f"{'benchmark':48s} {'p50 ms':>9s} {'p99 ms':>9s}  extra")
     for name, r in res.items():
         extra = {k: round(v, 3) for k, v in r.items() if k not in ("p50_ms", "p99_ms", "mean_ms")}

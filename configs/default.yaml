@@ -29,6 +29,8 @@ planner:
   route: true           # PointNav: steer toward a waypoint on the robot's own-map route
   recovery: true        # with route: follow that route for a while when the robot stalls
   turn: false           # with route: turn in place while the route's waypoint lies behind
+  slot_turn: false      # slot goals: turn in place while the slots' intent is back / sharp (seek)
+  intent_checkpoint: null  # intent probe folder (null = shipped intent_label, for bridge_label)
   variant: default      # shipped planner: default | fast (vector field distilled to width 64)
   checkpoint: null      # planner checkpoint folder (null = the shipped variant)
   critic_checkpoint: null  # safety critic checkpoint folder (null = shipped)

@@ -126,13 +126,18 @@ class PlannerSettings(Section):
     route: bool = True  # point goals: plan along a route on the robot's own map (EgoMap)
     recovery: bool = True  # with route: follow the route for a while when the robot stalls
     turn: bool = False  # with route: turn in place while the route's waypoint lies behind
+    # slot goals: turn in place while the slots' intent (`sparkd.models.intent`) is "back" or
+    # "sharp left / right"; the probe reads one bridge's slots (`intent_checkpoint`, None = the
+    # shipped `intent_label`, which reads the seek front-end's `bridge_label`)
+    slot_turn: bool = False
+    intent_checkpoint: Path | None = None
     # the shipped planner to run: "default", or "fast" (a vector field of width 64 distilled
     # from it, `sparkd train distill`); `checkpoint` (a folder) takes precedence
     variant: Literal["default", "fast"] = "default"
     checkpoint: Path | None = None  # a planner checkpoint folder; None = the shipped `variant`
     critic_checkpoint: Path | None = None  # a safety critic checkpoint folder; None = shipped
 
-    @field_validator("checkpoint", "critic_checkpoint")
+    @field_validator("checkpoint", "critic_checkpoint", "intent_checkpoint")
     @classmethod
     def _checkpoint(cls, value: Path | None) -> Path | None:
         if value is not None and not (Path(value) / "model.safetensors").is_file():
@@ -262,6 +267,17 @@ class SparkdConfig(Section):
     @property
     def keys(self) -> KeySpace:
         return self.robot.keys()
+
+    @model_validator(mode="after")
+    def _slot_turn(self) -> SparkdConfig:
+        p, r = self.planner, self.reasoner
+        if p.slot_turn and p.intent_checkpoint is None and r.front_end != "seek":
+            raise ValueError(
+                "planner.slot_turn with the shipped intent probe needs reasoner.front_end seek "
+                "(it reads the slots of the seek front-end's bridge_label); for another bridge "
+                "set planner.intent_checkpoint (python -m sparkd.train.intent --bridge ...)"
+            )
+        return self
 
 
 def _load_yaml(path: Path) -> dict[str, Any]:

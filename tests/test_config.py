@@ -156,3 +156,21 @@ def test_the_seek_front_end_is_a_reasoner_option() -> None:
     hf = {"reasoner.backend": "hf", "reasoner.model_path": "/m", "reasoner.bridge_checkpoint": "/b"}
     with pytest.raises(ConfigError, match="embedded VLM"):
         resolve_config(overrides={**hf, "reasoner.front_end": "seek"})
+
+
+def test_the_slot_turn_needs_a_probe_for_the_bridge_in_use(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    assert not resolve_config().planner.slot_turn  # opt-in
+    on = resolve_config(overrides={"reasoner.front_end": "seek", "planner.slot_turn": True})
+    assert on.planner.slot_turn and on.planner.intent_checkpoint is None
+    # the shipped probe reads the seek front-end's bridge_label slots, not the VLM's own bridge
+    with pytest.raises(ConfigError, match="needs reasoner.front_end seek"):
+        resolve_config(overrides={"planner.slot_turn": True})
+    with pytest.raises(ConfigError, match="not a checkpoint folder"):
+        resolve_config(
+            overrides={"planner.slot_turn": True, "planner.intent_checkpoint": str(tmp_path)}
+        )
+    (tmp_path / "model.safetensors").write_bytes(b"")
+    own = resolve_config(
+        overrides={"planner.slot_turn": True, "planner.intent_checkpoint": str(tmp_path)}
+    )
+    assert own.planner.intent_checkpoint == tmp_path

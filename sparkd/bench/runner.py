@@ -341,7 +341,8 @@ MODEL_DEFAULTS = {"planner": "default", "reasoner": "shipped"}  # rows written b
 def models_in_use() -> dict[str, str]:
     """The models the learned methods' processes load, from the resolved config (file and
     `SPARKD_PLANNER__*` / `SPARKD_REASONER__*` variables). planner: "default", "fast" or
-    "checkpoint:PATH"; reasoner: "shipped", or the checkpoints that replace the shipped ones
+    "checkpoint:PATH", then the shims that are on ("turn", "slot_turn" or "slot_turn:PATH" for
+    another intent probe), comma-separated; reasoner: "shipped", or the checkpoints that replace the shipped ones
     ("vlm:PATH", "hf:PATH", "bridge:PATH", "meanpool:PATH", "front_end:seek", "detector:PATH",
     "seek_size_check", comma-separated)."""
     from sparkd.config import resolve_config
@@ -361,10 +362,13 @@ def models_in_use() -> dict[str, str]:
             parts.append(f"detector:{r.detector_checkpoint}")
         if r.seek_size_check:
             parts.append("seek_size_check")
-    return {
-        "planner": f"checkpoint:{p.checkpoint}" if p.checkpoint is not None else p.variant,
-        "reasoner": ",".join(parts) or "shipped",
-    }
+    planner = [f"checkpoint:{p.checkpoint}" if p.checkpoint is not None else p.variant]
+    if p.turn:
+        planner.append("turn")
+    if p.slot_turn:
+        probe = p.intent_checkpoint
+        planner.append("slot_turn" if probe is None else f"slot_turn:{probe}")
+    return {"planner": ",".join(planner), "reasoner": ",".join(parts) or "shipped"}
 
 
 class _NoBar:

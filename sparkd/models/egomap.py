@@ -120,6 +120,15 @@ class EgoMap:
         ys, xs = np.nonzero(mask)
         return self._origin + (np.stack([xs, ys], 1) + 0.5) * self.cfg.resolution
 
+    def clear_line(self, a: np.ndarray, b: np.ndarray) -> bool:
+        """True when no kept-layer cell (wall, furniture) lies on the segment a -> b (world xy);
+        cells off the map count as clear."""
+        a, b = np.asarray(a, np.float64), np.asarray(b, np.float64)
+        n = max(int(np.ceil(np.hypot(*(b - a)) / (0.5 * self.cfg.resolution))), 1)
+        t = np.linspace(0.0, 1.0, n + 1)[:, None]
+        r, c, ok = self._cells(a[None] * (1 - t) + b[None] * t)
+        return not bool(self.kept[r[ok], c[ok]].any())
+
     def wall_distance(self, xy: np.ndarray) -> np.ndarray:
         """(N,) m from world points xy (N, 2) to the nearest kept-layer cell (walls, furniture);
         inf without any, and for points off the map."""

@@ -62,6 +62,7 @@ CONTEXT_M, OWN_M = 3.5, 1.0  # such an object this near an estimate (not this ne
 CONTEXT_GO = GO  # ... with this much evidence refutes it
 MEASURE_M = 3.5  # the size check measures the target only this near (~11 cm a pixel)
 SAME_M = 1.0  # a measurement this near the estimate is of the estimate's object
+SHORT_M = 0.6  # `direct_los` checks the line to this short of the estimate (its own surface)
 
 
 @functools.cache
@@ -89,12 +90,14 @@ class Seeker:
         room_prior: RoomPrior | None = None,
         size_check: bool = True,
         size_prior: SizePrior | None = None,
+        direct_los: bool = False,
     ) -> None:
         """`direction_filter`: no target where the instruction's stated direction says it is
         not; `room_check`: refuse an estimate beside an object the named room cannot hold
         (`room_prior`, default the shipped `RoomPrior`); `size_check`: refuse to stop at an
         object whose measured top does not fit the target's name (`size_prior`, default the
-        shipped `SizePrior`)."""
+        shipped `SizePrior`); `direct_los`: head straight for a near estimate only when the own
+        map shows no wall or furniture on the way (else follow the route)."""
         phrase = target_phrase(instruction)
         if phrase is None:
             raise QueryError(f"no target object found in the instruction {instruction!r}")
@@ -124,6 +127,7 @@ class Seeker:
         self.sizes = (size_prior or shipped_size_prior()) if size_check else None
         self.measured: list[tuple[np.ndarray, Extent]] = []  # (world xy, extent) of the target
         self.size_vetoes = 0
+        self.direct_los = direct_los
         self.est: np.ndarray | None = None
         self.route: EgoMap | None = None
         self.last_sure = -math.inf
@@ -227,11 +231,19 @@ class Seeker:
                 self.est = est = self.route = None
         if self.route is None or est is None:
             wp = self.explorer.waypoint(pose, self.head)
-        elif float(np.hypot(*(pose[:2] - est))) < DIRECT_M:
+        elif float(np.hypot(*(pose[:2] - est))) < DIRECT_M and self._direct_ok(pose[:2], est):
             wp = est
         else:
             wp = self.route.waypoint(pose)
         self.wp = np.asarray(wp, np.float64)
+
+    def _direct_ok(self, xy: np.ndarray, est: np.ndarray) -> bool:
+        if not self.direct_los:
+            return True
+        v = est - xy
+        d = float(np.hypot(*v))
+        end = xy + v * (max(d - SHORT_M, 0.0) / d) if d > 1e-6 else xy
+        return self.explorer.map.clear_line(xy, end)
 
     def target_label(self) -> str:
         """The target as the VLM's grammar names it: colour and name (a bare name gets the colour

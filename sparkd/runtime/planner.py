@@ -155,6 +155,8 @@ class PlannerOptions:
     route: bool = True
     recovery: bool = True
     turn: bool = False
+    slot_turn: bool = False
+    intent_checkpoint: str | None = None  # None = the shipped intent_label
     variant: str = "default"  # the shipped planner: "default" or "fast"
     checkpoint: str | None = None  # planner checkpoint folder (None = the shipped `variant`)
     critic_checkpoint: str | None = None
@@ -175,7 +177,9 @@ def _robot_frame(pose: np.ndarray, goal_xy: tuple[float, float]) -> np.ndarray:
 def main(comp: Component) -> None:
     import torch
 
+    from sparkd.models.checkpoint import asset_dir
     from sparkd.models.egomap import EgoMap, EgoMapConfig
+    from sparkd.models.intent import IntentProbe, SlotTurn
     from sparkd.models.obs import MotionHistory
     from sparkd.models.planner import FlowPlanner, PointGoal, SlotGoal
     from sparkd.models.recovery import RouteTurn, StallRecovery
@@ -196,6 +200,12 @@ def main(comp: Component) -> None:
     egomap = EgoMap(EgoMapConfig(fov_deg=fov))
     stall = StallRecovery()  # per episode with the map
     shim = RouteTurn()  # per episode with the map
+    slot_shim = (
+        SlotTurn(IntentProbe.load(opts.intent_checkpoint or asset_dir("intent_label")))
+        if opts.slot_turn
+        else None
+    )
+    slot_turn_errors = [0]  # slots the probe could not read (counted, logged)
     map_episode: str | None = None
     comp.extra_values = lambda: {
         "models_loaded": 1.0,
@@ -207,6 +217,8 @@ def main(comp: Component) -> None:
         "stall_recoveries": float(stall.triggered),
         "stall_recoveries_refused": float(stall.refused),
         "route_turns": float(shim.turns),
+        "slot_turns": float(slot_shim.turns if slot_shim is not None else 0),
+        "slot_turn_errors": float(slot_turn_errors[0]),
     }
     assert comp.control is not None
     control = comp.control
@@ -238,6 +250,8 @@ def main(comp: Component) -> None:
             episode_start = float(obs.stamp)
             next_plan = now
             history.reset()
+            if slot_shim is not None:
+                slot_shim.reset()
         if now + 1e-9 < next_plan:
             continue
         next_plan = now + period if next_plan < 0 else max(next_plan + period, now)
@@ -278,6 +292,12 @@ def main(comp: Component) -> None:
                 value, slot_cycle, slot_k, stamp = got
                 slot_age = max(0.0, now - stamp)
                 goal = SlotGoal(value)
+                if slot_shim is not None:
+                    try:
+                        rescue = slot_shim.step(np.asarray(value, np.float32))
+                    except ValueError as e:  # slots of another shape than the probe's
+                        slot_turn_errors[0] += 1
+                        log.error("slot turn: %s", e)
             else:
                 fallback = True  # no (fresh) guidance: no-goal mode, flagged
                 if got is not None:

@@ -18,6 +18,7 @@ import numpy as np
 from sparkd.models.bridge import LatentBridge
 from sparkd.models.detector import TargetDetector
 from sparkd.models.egomap import EgoMap, EgoMapConfig
+from sparkd.models.intent import SlotTurn
 from sparkd.models.planner import FlowPlanner, PlanResult, PointGoal, SlotGoal, retime
 from sparkd.models.recovery import RecoveryConfig, RouteTurn, StallRecovery, TurnConfig
 from sparkd.models.vlm import VlmReasoner
@@ -176,6 +177,7 @@ def run_vln(
     vlm_stop: bool = True,
     on_cycle: Callable[[float, str, int], None] | None = None,
     detector: TargetDetector | None = None,
+    slot_turn: SlotTurn | None = None,
 ) -> tuple[EpisodeResult, float]:
     """VLN `stream`; returns the result and the early-vs-full heading agreement of its cycles.
 
@@ -188,11 +190,14 @@ def run_vln(
     (`next_cycle`). `vlm_stop`: the episode ends when a cycle's answer says "stop", once its last
     token is available (the benchmark's rule for every VLM method); False = only the time budget
     ends it. `on_cycle(t, text, n_tokens)`, called at every cycle's start (diagnostics).
+    `slot_turn`: the planner's rotation shim for slot goals (`sparkd.models.intent`), reset here.
     """
     from sparkd.runtime.simulator import says_stop
     from sparkd.sim.world import World
 
     world = World(spec)
+    if slot_turn is not None:
+        slot_turn.reset()
     seeker = None
     if detector is not None:
         from sparkd.models.seeker import Seeker
@@ -240,6 +245,9 @@ def run_vln(
             if slots is not None:
                 obs = world.observe()
                 traj = planner.plan(obs.rgb, obs.depth, SlotGoal(slots), seed=tick).traj
+                if slot_turn is not None:
+                    turn = slot_turn.step(slots)
+                    traj = traj if turn is None else turn
         world.step(traj)
         tick += 1
         t += world.dt

@@ -8,6 +8,7 @@ the same summary.json but for its date (lockstep determinism).
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -135,3 +136,15 @@ def test_the_seek_front_end_through_components(tmp_path: Path) -> None:
            "--episodes", "1", "--task", "vln", "--methods", "stream", "--modes", "idealized"]  # fmt: skip
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=300, check=False)
     assert p.returncode == 2 and "front_end:seek" in p.stderr
+    # the planner process's turn in place on the slots' "back" / "sharp" intent: the same episode
+    # is driven differently, and its row says so
+    turned = tmp_path / "seek_turn"
+    env = {**os.environ, "SPARKD_PLANNER__SLOT_TURN": "true"}
+    cmd = [sys.executable, "-m", "sparkd", "bench", "--out", str(turned), "--json", "--no-progress",
+           "--latency", LATENCY, "--episodes", "1", "--task", "vln", "--methods", "stream",
+           "--modes", "idealized", "--front-end", "seek"]  # fmt: skip
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=300, check=False, env=env)
+    assert p.returncode == 0, p.stderr[-3000:]
+    (turn_row,) = _check_rows(turned, {("vln", "stream", "idealized")})
+    assert turn_row["planner"] == "default,slot_turn"
+    assert turn_row["trace_hash"] != row["trace_hash"]

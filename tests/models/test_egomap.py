@@ -49,6 +49,18 @@ def test_the_route_goes_around_a_seen_wall() -> None:
     assert egomap.occupancy.sum() > 20
 
 
+def test_a_line_is_clear_up_to_a_seen_wall_and_not_through_it() -> None:
+    egomap = EgoMap(EgoMapConfig())
+    pose = np.array([0.0, 0.0, 0.0])
+    egomap.reset(pose[:2], np.array([6.0, 0.0]))
+    assert egomap.clear_line(pose[:2], np.array([4.0, 0.0]))  # nothing seen yet
+    egomap.update(frame([(8, 63, 2.0, 2.5)]), pose, 0.0)  # a wall 2 m ahead, open on the left
+    assert egomap.clear_line(pose[:2], np.array([1.5, 0.0]))
+    assert not egomap.clear_line(pose[:2], np.array([3.0, 0.0]))  # through the wall
+    assert egomap.clear_line(pose[:2], np.array([0.0, 3.0]))  # beside it
+    assert egomap.clear_line(np.array([500.0, 500.0]), np.array([501.0, 500.0]))  # off the map
+
+
 def test_a_person_who_walked_away_fades_a_wall_does_not() -> None:
     cfg = EgoMapConfig(transient_decay_s=2.0)
     egomap = EgoMap(cfg)
