@@ -136,15 +136,29 @@ def test_the_seek_front_end_through_components(tmp_path: Path) -> None:
            "--episodes", "1", "--task", "vln", "--methods", "stream", "--modes", "idealized"]  # fmt: skip
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=300, check=False)
     assert p.returncode == 2 and "front_end:seek" in p.stderr
-    # the planner process's turn in place on the slots' "back" / "sharp" intent: the same episode
-    # is driven differently, and its row says so
-    turned = tmp_path / "seek_turn"
+
+
+def test_the_slot_turn_through_components(tmp_path: Path) -> None:
+    """`planner.slot_turn`: the planner process turns in place while the slots' intent is "back"
+    or "sharp left / right". On val episode 9741 the seeker's first answers say "sharp left", so
+    the same episode is driven differently with the shim on, and its row names the shim."""
+    rows = {}
+    for name, env in (("off", {}), ("on", {"SPARKD_PLANNER__SLOT_TURN": "true"})):
+        cmd = [sys.executable, "-m", "sparkd", "bench", "--out", str(tmp_path / name), "--json",
+               "--no-progress", "--episodes", "1", "--split", "val", "--seed-offset", "9741",
+               "--task", "vln", "--methods", "stream", "--modes", "idealized",
+               "--front-end", "seek"]  # fmt: skip
+        p = subprocess.run(
+            cmd, capture_output=True, text=True, timeout=300, check=False, env={**os.environ, **env}
+        )
+        assert p.returncode == 0, p.stderr[-3000:]
+        (rows[name],) = _check_rows(tmp_path / name, {("vln", "stream", "idealized")})
+    assert rows["off"]["planner"] == "default" and rows["on"]["planner"] == "default,slot_turn"
+    assert rows["on"]["trace_hash"] != rows["off"]["trace_hash"]
+    # with the VLM's own answers the shipped probe does not apply: refused before anything runs
+    cmd = [sys.executable, "-m", "sparkd", "bench", "--out", str(tmp_path / "vlm"), "--episodes",
+           "1", "--no-progress", "--task", "vln", "--methods", "stream", "--modes", "idealized"]  # fmt: skip
     env = {**os.environ, "SPARKD_PLANNER__SLOT_TURN": "true"}
-    cmd = [sys.executable, "-m", "sparkd", "bench", "--out", str(turned), "--json", "--no-progress",
-           "--latency", LATENCY, "--episodes", "1", "--task", "vln", "--methods", "stream",
-           "--modes", "idealized", "--front-end", "seek"]  # fmt: skip
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=300, check=False, env=env)
-    assert p.returncode == 0, p.stderr[-3000:]
-    (turn_row,) = _check_rows(turned, {("vln", "stream", "idealized")})
-    assert turn_row["planner"] == "default,slot_turn"
-    assert turn_row["trace_hash"] != row["trace_hash"]
+    assert p.returncode != 0 and "needs reasoner.front_end seek" in p.stderr
+    assert not (tmp_path / "vlm" / "results.jsonl").exists()
