@@ -22,6 +22,11 @@ Opt-in (`room_check`, off: its vetoes refuse the true target too often with the 
 detector, docs/models.md 2026-12-21 21:34): an estimate beside an object the instruction's room
 cannot hold (`RoomPrior`, counted on train scenes) is refuted.
 
+`direct_los` (on by default since 2026-12-22 05:13 UTC: +0.8 [+0.0, +2.5] SR over 120 paired fresh
+val episodes, 1 up, 0 down, the others unchanged): within `DIRECT_M` the waypoint is the estimate
+itself only when the own map shows no wall or furniture on the line to it; else the route —
+before, the robot could push for half a minute against a wall towards an estimate behind it.
+
 `size_check` (on by default since 2026-12-22: +3.1 [+0.6, +6.2] SR over 160 paired fresh val
 episodes, no true target refused): every frame in which the detector sees the target within
 `MEASURE_M` measures the top of what it found (`sparkd.models.extent.measure`, from the robot's
@@ -90,7 +95,7 @@ class Seeker:
         room_prior: RoomPrior | None = None,
         size_check: bool = True,
         size_prior: SizePrior | None = None,
-        direct_los: bool = False,
+        direct_los: bool = True,
     ) -> None:
         """`direction_filter`: no target where the instruction's stated direction says it is
         not; `room_check`: refuse an estimate beside an object the named room cannot hold
