@@ -163,7 +163,7 @@ def test_the_slot_turn_needs_a_probe_for_the_bridge_in_use(tmp_path) -> None:  #
     on = resolve_config(overrides={"reasoner.front_end": "seek", "planner.slot_turn": True})
     assert on.planner.slot_turn and on.planner.intent_checkpoint is None
     # the shipped probe reads the seek front-end's bridge_label slots, not the VLM's own bridge
-    with pytest.raises(ConfigError, match="needs reasoner.front_end seek"):
+    with pytest.raises(ConfigError, match=r"needs reasoner\.front_end seek"):
         resolve_config(overrides={"planner.slot_turn": True})
     with pytest.raises(ConfigError, match="not a checkpoint folder"):
         resolve_config(
