@@ -168,6 +168,9 @@ class ReasonerSettings(Section):
     # seek: refuse to stop at an object whose measured top does not fit the target's name
     # (`sparkd.models.extent`, the seeker's `size_check`)
     seek_size_check: bool = True
+    # seek: the answer names no heading further off the robot's than this many degrees (the
+    # seeker's `turn_clamp_deg`; None: the waypoint's bearing as it lies)
+    seek_turn_clamp_deg: float | None = Field(default=None, gt=0.0, le=180.0)
 
     @field_validator("stream_layers")
     @classmethod

@@ -151,6 +151,11 @@ def test_the_seek_front_end_is_a_reasoner_option() -> None:
         overrides={"reasoner.front_end": "seek", "reasoner.seek_size_check": False}
     )
     assert not off.reasoner.seek_size_check
+    clamp = resolve_config(overrides={"reasoner.seek_turn_clamp_deg": 100})
+    assert clamp.reasoner.seek_turn_clamp_deg == 100.0
+    for bad in (0, 181):
+        with pytest.raises(ConfigError, match="seek_turn_clamp_deg"):
+            resolve_config(overrides={"reasoner.seek_turn_clamp_deg": bad})
     with pytest.raises(ConfigError, match="'vlm' or 'seek'"):
         resolve_config(overrides={"reasoner.front_end": "seak"})
     hf = {"reasoner.backend": "hf", "reasoner.model_path": "/m", "reasoner.bridge_checkpoint": "/b"}

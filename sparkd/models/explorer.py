@@ -29,7 +29,12 @@ GOAL_MIN_M = 3.0  # the waypoint is put at least this far along its direction (t
 class Explorer:
     """Frontier waypoints on the robot's own map (`self.map`, updated by the caller)."""
 
-    def __init__(self, fov_deg: float) -> None:
+    def __init__(self, fov_deg: float, turn_weight_m: float = 0.0) -> None:
+        """`turn_weight_m`: frontier cost, metres per radian between the robot's heading and the
+        frontier's bearing (0: the robot's heading does not count)."""
+        if turn_weight_m < 0.0:
+            raise ValueError(f"turn_weight_m must be >= 0, got {turn_weight_m}")
+        self.turn_weight_m = turn_weight_m
         self.map = EgoMap(EgoMapConfig(fov_deg=fov_deg, margin_m=16.0))
         self.frontier: np.ndarray | None = None
         self.since = 0
@@ -49,7 +54,7 @@ class Explorer:
             or float(np.hypot(*(self.frontier - xy))) < 1.5
             or self._explored()
         ):
-            new = self._pick(xy, head_world)
+            new = self._pick(xy, head_world, float(pose[2]))
             self.since = 0
             if new is None:  # nothing left to explore nearby: turn to look behind
                 self.frontier = None
@@ -76,7 +81,7 @@ class Explorer:
         win = np.s_[max(r[0] - k, 0) : r[0] + k + 1, max(c[0] - k, 0) : c[0] + k + 1]
         return not bool(((m._kept[win] == 0) & (m._fading[win] == 0)).any())
 
-    def _pick(self, xy: np.ndarray, head_world: float | None) -> np.ndarray | None:
+    def _pick(self, xy: np.ndarray, head_world: float | None, yaw: float) -> np.ndarray | None:
         m = self.map
         occ = m.occupancy
         known_free = (m._kept < 0) & ~occ
@@ -102,6 +107,9 @@ class Explorer:
             if head_world is not None:
                 b = math.atan2(p[1] - xy[1], p[0] - xy[0]) - head_world
                 cost += HEAD_WEIGHT_M * abs((b + math.pi) % (2 * math.pi) - math.pi)
+            if self.turn_weight_m > 0.0:
+                b = math.atan2(p[1] - xy[1], p[0] - xy[0]) - yaw
+                cost += self.turn_weight_m * abs((b + math.pi) % (2 * math.pi) - math.pi)
             if cost < best_cost:
                 best, best_cost = p, cost
         return best

@@ -96,13 +96,20 @@ class Seeker:
         size_check: bool = True,
         size_prior: SizePrior | None = None,
         direct_los: bool = True,
+        turn_clamp_deg: float | None = None,
+        explore_turn_weight_m: float = 0.0,
     ) -> None:
         """`direction_filter`: no target where the instruction's stated direction says it is
         not; `room_check`: refuse an estimate beside an object the named room cannot hold
         (`room_prior`, default the shipped `RoomPrior`); `size_check`: refuse to stop at an
         object whose measured top does not fit the target's name (`size_prior`, default the
         shipped `SizePrior`); `direct_los`: head straight for a near estimate only when the own
-        map shows no wall or furniture on the way (else follow the route)."""
+        map shows no wall or furniture on the way (else follow the route); `turn_clamp_deg`: the
+        answer never names a heading further off the robot's than this (the waypoint is seen at
+        most this far to the side; None: as it lies); `explore_turn_weight_m`: the frontier search's
+        cost of a frontier off the robot's heading, metres per radian (`Explorer`)."""
+        if turn_clamp_deg is not None and not 0.0 < turn_clamp_deg <= 180.0:
+            raise ValueError(f"turn_clamp_deg must be in (0, 180], got {turn_clamp_deg}")
         phrase = target_phrase(instruction)
         if phrase is None:
             raise QueryError(f"no target object found in the instruction {instruction!r}")
@@ -111,7 +118,7 @@ class Seeker:
         self.det = detector
         self.fov_deg = fov_deg
         pose = np.asarray(start_pose, np.float64)
-        self.explorer = Explorer(fov_deg)
+        self.explorer = Explorer(fov_deg, explore_turn_weight_m)
         self.explorer.reset(pose[:2])
         self.evidence = TargetEvidence(pose[:2], fov_deg, detector.cfg.pos_weight)
         d = stated_direction(instruction)
@@ -133,6 +140,7 @@ class Seeker:
         self.measured: list[tuple[np.ndarray, Extent]] = []  # (world xy, extent) of the target
         self.size_vetoes = 0
         self.direct_los = direct_los
+        self.turn_clamp = math.radians(turn_clamp_deg) if turn_clamp_deg is not None else None
         self.est: np.ndarray | None = None
         self.route: EgoMap | None = None
         self.last_sure = -math.inf
@@ -266,6 +274,8 @@ class Seeker:
         v = self.wp - pose[:2]
         bearing = math.atan2(v[1], v[0]) - float(pose[2])
         bearing = (bearing + math.pi) % (2 * math.pi) - math.pi
+        if self.turn_clamp is not None and abs(bearing) > self.turn_clamp:
+            bearing = math.copysign(self.turn_clamp, bearing)
         p_vis, prob = self.seen
         grid = prob.shape[0]
         target_bearing = None

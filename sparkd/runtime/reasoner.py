@@ -102,6 +102,8 @@ class Reasoner:
             self.detector = TargetDetector.load(rcfg.get("detector_checkpoint"))
             self.fov_deg = float(dict(comp.cfg.get("sim", {})).get("fov_deg", FOV_DEG))
             self.size_check = bool(rcfg.get("seek_size_check", True))
+            clamp = rcfg.get("seek_turn_clamp_deg")
+            self.turn_clamp_deg = float(clamp) if clamp is not None else None
             xattn_path = xattn_path or str(asset_dir("bridge_label"))
         self.seeker: Any = None  # the episode's Seeker (front_end seek)
         self._seeker_episode = ""
@@ -201,6 +203,7 @@ class Reasoner:
                     np.asarray(obs.pose),
                     self.fov_deg,
                     size_check=self.size_check,
+                    turn_clamp_deg=self.turn_clamp_deg,
                 )
             except QueryError as e:
                 self.seek_no_target += 1

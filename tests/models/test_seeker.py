@@ -108,3 +108,26 @@ def test_the_seeker_finds_and_stops_at_the_named_target(detector: TargetDetector
     assert texts[-1].split()[:2] == ["head", "stop"]
     assert sum(t.split()[:2] == ["head", "stop"] for t in texts) == 1
     assert agree != agree  # nan: the early-intent check is the VLM's own answers'
+
+
+def test_the_turn_clamp_names_no_heading_further_off(detector: TargetDetector) -> None:
+    """A waypoint behind the robot is said as "back" as it lies, as "sharp" with the answer's
+    heading clamped to 100°, and as "left"/"right" at 40°; ahead stays ahead; a clamp outside
+    (0, 180] is refused."""
+    from sparkd.models.seeker import Seeker
+
+    (spec,) = make_episodes("vln", "val", 1, seed_offset=8788)
+    pose = np.array([1.0, 2.0, 0.5])
+    behind_left = pose[:2] + 3.0 * np.array([np.cos(0.5 + 2.9), np.sin(0.5 + 2.9)])
+    ahead = pose[:2] + 3.0 * np.array([np.cos(0.5), np.sin(0.5)])
+    heads = {}
+    for clamp in (None, 100.0, 40.0):
+        s = Seeker(spec.instruction, detector, pose, 90.0, turn_clamp_deg=clamp)
+        s.wp = behind_left
+        heads[clamp] = s.answer(pose).split(" . ")[0]
+        s.wp = ahead
+        assert s.answer(pose).startswith("head ahead")
+    assert heads == {None: "head back", 100.0: "head sharp left", 40.0: "head left"}
+    for bad in (0.0, -10.0, 200.0):
+        with pytest.raises(ValueError, match="turn_clamp_deg"):
+            Seeker(spec.instruction, detector, pose, 90.0, turn_clamp_deg=bad)

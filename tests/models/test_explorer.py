@@ -1,0 +1,37 @@
+"""The frontier search on a hand-made own map: nearest first, and the robot's heading as a cost."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sparkd.models.explorer import Explorer
+
+
+def _corridor(explorer: Explorer) -> None:
+    """A 1.6 m wide corridor along x with walls on both sides, seen free from x = -2 to 3.5 m:
+    two frontiers, 2 m behind a robot at the origin facing +x and 3.5 m ahead of it."""
+    m = explorer.map
+    m.reset(np.zeros(2), np.zeros(2))
+    xy = m.cell_centres(np.ones_like(m.kept))
+    inside = (xy[:, 0] >= -2.0) & (xy[:, 0] <= 3.5)
+    free = inside & (np.abs(xy[:, 1]) < 0.8)
+    wall = inside & (np.abs(xy[:, 1]) >= 0.8) & (np.abs(xy[:, 1]) < 1.0)
+    kept = m._kept.reshape(-1)  # row-major, as cell_centres enumerates the cells
+    kept[free] = -5.0
+    kept[wall] = 5.0
+
+
+@pytest.mark.parametrize(("weight", "side"), [(0.0, -1.0), (1.0, 1.0)])
+def test_the_turn_weight_prefers_the_frontier_ahead(weight: float, side: float) -> None:
+    e = Explorer(90.0, turn_weight_m=weight)
+    _corridor(e)
+    e.waypoint(np.array([0.0, 0.0, 0.0]), None)
+    assert e.frontier is not None
+    assert np.sign(e.frontier[0]) == side  # nearest (behind) without the weight, ahead with it
+    assert abs(e.frontier[1]) < 0.8
+
+
+def test_a_negative_turn_weight_is_refused() -> None:
+    with pytest.raises(ValueError, match="turn_weight_m"):
+        Explorer(90.0, turn_weight_m=-0.5)
