@@ -29,12 +29,20 @@ GOAL_MIN_M = 3.0  # the waypoint is put at least this far along its direction (t
 class Explorer:
     """Frontier waypoints on the robot's own map (`self.map`, updated by the caller)."""
 
-    def __init__(self, fov_deg: float, turn_weight_m: float = 0.0) -> None:
+    def __init__(
+        self, fov_deg: float, turn_weight_m: float = 0.0, away_weight: float = 0.0
+    ) -> None:
         """`turn_weight_m`: frontier cost, metres per radian between the robot's heading and the
-        frontier's bearing (0: the robot's heading does not count)."""
+        frontier's bearing (0: the robot's heading does not count); `away_weight`: a frontier
+        costs this many metres less per metre it lies from the episode's start (in [0, 1): the
+        target is rarely in the start's room)."""
         if turn_weight_m < 0.0:
             raise ValueError(f"turn_weight_m must be >= 0, got {turn_weight_m}")
+        if not 0.0 <= away_weight < 1.0:
+            raise ValueError(f"away_weight must be in [0, 1), got {away_weight}")
         self.turn_weight_m = turn_weight_m
+        self.away_weight = away_weight
+        self.start = np.zeros(2)
         self.map = EgoMap(EgoMapConfig(fov_deg=fov_deg, margin_m=16.0))
         self.frontier: np.ndarray | None = None
         self.since = 0
@@ -43,6 +51,7 @@ class Explorer:
     def reset(self, xy: np.ndarray) -> None:
         self.map.reset(xy, xy)
         self.frontier, self.since = None, 0
+        self.start = np.asarray(xy, np.float64).copy()
 
     def waypoint(self, pose: np.ndarray, head_world: float | None) -> np.ndarray:
         """The next world xy to head for from `pose`; `head_world` the stated direction (rad)."""
@@ -107,6 +116,8 @@ class Explorer:
             if head_world is not None:
                 b = math.atan2(p[1] - xy[1], p[0] - xy[0]) - head_world
                 cost += HEAD_WEIGHT_M * abs((b + math.pi) % (2 * math.pi) - math.pi)
+            if self.away_weight > 0.0:
+                cost -= self.away_weight * float(np.hypot(*(p - self.start)))
             if self.turn_weight_m > 0.0:
                 b = math.atan2(p[1] - xy[1], p[0] - xy[0]) - yaw
                 cost += self.turn_weight_m * abs((b + math.pi) % (2 * math.pi) - math.pi)

@@ -98,6 +98,7 @@ class Seeker:
         direct_los: bool = True,
         turn_clamp_deg: float | None = None,
         explore_turn_weight_m: float = 0.0,
+        explore_away_weight: float = 0.0,
     ) -> None:
         """`direction_filter`: no target where the instruction's stated direction says it is
         not; `room_check`: refuse an estimate beside an object the named room cannot hold
@@ -107,7 +108,8 @@ class Seeker:
         map shows no wall or furniture on the way (else follow the route); `turn_clamp_deg`: the
         answer never names a heading further off the robot's than this (the waypoint is seen at
         most this far to the side; None: as it lies); `explore_turn_weight_m`: the frontier search's
-        cost of a frontier off the robot's heading, metres per radian (`Explorer`)."""
+        cost of a frontier off the robot's heading, metres per radian; `explore_away_weight`: its
+        bonus per metre from the start (`Explorer`)."""
         if turn_clamp_deg is not None and not 0.0 < turn_clamp_deg <= 180.0:
             raise ValueError(f"turn_clamp_deg must be in (0, 180], got {turn_clamp_deg}")
         phrase = target_phrase(instruction)
@@ -118,7 +120,7 @@ class Seeker:
         self.det = detector
         self.fov_deg = fov_deg
         pose = np.asarray(start_pose, np.float64)
-        self.explorer = Explorer(fov_deg, explore_turn_weight_m)
+        self.explorer = Explorer(fov_deg, explore_turn_weight_m, explore_away_weight)
         self.explorer.reset(pose[:2])
         self.evidence = TargetEvidence(pose[:2], fov_deg, detector.cfg.pos_weight)
         d = stated_direction(instruction)

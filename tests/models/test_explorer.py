@@ -35,3 +35,22 @@ def test_the_turn_weight_prefers_the_frontier_ahead(weight: float, side: float) 
 def test_a_negative_turn_weight_is_refused() -> None:
     with pytest.raises(ValueError, match="turn_weight_m"):
         Explorer(90.0, turn_weight_m=-0.5)
+
+
+@pytest.mark.parametrize(("weight", "side"), [(0.0, -1.0), (0.5, 1.0)])
+def test_the_away_weight_prefers_the_frontier_far_from_the_start(
+    weight: float, side: float
+) -> None:
+    """The episode started 1.5 m behind the robot: the frontier behind (2 m away, 0.5 m from the
+    start) is nearest, the one ahead (3.5 m, 5 m from the start) wins with the away weight."""
+    e = Explorer(90.0, away_weight=weight)
+    e.reset(np.array([-1.5, 0.0]))
+    _corridor(e)
+    e.waypoint(np.array([0.0, 0.0, 0.0]), None)
+    assert e.frontier is not None and np.sign(e.frontier[0]) == side
+
+
+@pytest.mark.parametrize("bad", [-0.1, 1.0])
+def test_an_away_weight_outside_0_1_is_refused(bad: float) -> None:
+    with pytest.raises(ValueError, match="away_weight"):
+        Explorer(90.0, away_weight=bad)

@@ -11,7 +11,9 @@ per token, the shipped models; FRONT_END `vlm` or `seek`), plus:
   line on the own map; the default since 2026-12-22b);
 * TURN_CLAMP=DEG: `Seeker(turn_clamp_deg=DEG)` (the answer names no heading further off than DEG);
 * TURN_WEIGHT=M: `Seeker(explore_turn_weight_m=M)` (a frontier off the robot's heading costs M
-  metres per radian more).
+  metres per radian more);
+* AWAY_WEIGHT=W: `Seeker(explore_away_weight=W)` (a frontier costs W metres less per metre from
+  the start).
 
 Writes OUT (JSON: per episode [success, collision, NE, end_reason, size_vetoes, cumulative slot
 turns]) after every episode, and prints `episode_line`s (read by ../2026-12-22/paired_logs.py).
@@ -61,6 +63,8 @@ class Seeker(seeker_mod.Seeker):
         kw = ({"size_check": force == "1"} | k) if force else dict(k)
         if os.environ.get("DIRECT_LOS") == "1":
             kw["direct_los"] = True
+        if os.environ.get("AWAY_WEIGHT"):
+            kw["explore_away_weight"] = float(os.environ["AWAY_WEIGHT"])
         if os.environ.get("TURN_WEIGHT"):
             kw["explore_turn_weight_m"] = float(os.environ["TURN_WEIGHT"])
         if os.environ.get("TURN_CLAMP"):
@@ -77,7 +81,7 @@ for i, spec in enumerate(make_episodes("vln", split, n, seed_offset=off)):
     vetoes = made[-1].size_vetoes if made else 0
     rows[str(off + i)] = [int(r.success), int(r.collision), round(r.geodesic_end, 2), r.end_reason, vetoes, slot_turn.turns if slot_turn else 0]
     print(episode_line(off + i, r), f"size_vetoes {vetoes}", f"({time.monotonic() - t0:.0f} s)", flush=True)
-    meta = dict(mode=f"stream, front_end {front_end}, slot_pace {planner.slot_pace}, detector {os.environ.get('DETECTOR') or 'shipped'}, size_check {force or 'shipped'}, slot_turn {slot_turn is not None} on {_on if slot_turn else None}, direct_los {os.environ.get('DIRECT_LOS') == '1'}, turn_clamp {os.environ.get('TURN_CLAMP')}, turn_weight {os.environ.get('TURN_WEIGHT')}", split=split, eval_s=round(time.monotonic() - t0, 1),
+    meta = dict(mode=f"stream, front_end {front_end}, slot_pace {planner.slot_pace}, detector {os.environ.get('DETECTOR') or 'shipped'}, size_check {force or 'shipped'}, slot_turn {slot_turn is not None} on {_on if slot_turn else None}, direct_los {os.environ.get('DIRECT_LOS') == '1'}, turn_clamp {os.environ.get('TURN_CLAMP')}, turn_weight {os.environ.get('TURN_WEIGHT')}, away_weight {os.environ.get('AWAY_WEIGHT')}", split=split, eval_s=round(time.monotonic() - t0, 1),
                 columns=["success", "collision", "NE (m)", "end_reason", "size_vetoes", "slot_turns_cumulative"])  # fmt: skip
     out.write_text(json.dumps(dict(**meta, rows=rows)))
 s = np.array([v[0] for v in rows.values()], float)
