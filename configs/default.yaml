@@ -49,6 +49,7 @@ reasoner:
                         # says it, teacher-forced through the VLM (embedded only; docs/models.md)
   detector_checkpoint: null  # seek: null = the shipped target detector
   seek_size_check: true   # seek: no stop at an object whose measured top does not fit the name
+  seek_turn_clamp_deg: null  # seek: the answer names no heading further off (deg); null = as it lies
 latency:
   model: zero           # zero | measured | profile:NAME (configs/latency/NAME.yaml)
   scale: 1.0            # multiplies measured costs
