@@ -25,3 +25,4 @@ $P docs/recipes/2026-12-22/paired_logs.py docs/results/f3_val/2026-12-22c/vln_se
 cat $D/vln_seek_1120.log $D/vln_seek_1180.log > /tmp/rn/base.log
 cat $D/vln_seek_roomnet_h_1120.log $D/vln_seek_roomnet_h_1180.log > /tmp/rn/b.log
 $P docs/recipes/2026-12-22/paired_logs.py /tmp/rn/base.log /tmp/rn/b.log
+for o in 1000 1060; do $P $R/room_seek.py /tmp/rn/room_net_h.pt 60 $o $D/vln_seek_roomnet_h_$o.json > $D/vln_seek_roomnet_h_$o.log; done  # net B on net A's episodes

@@ -172,7 +172,12 @@ def train(data, out, steps=3000):  # type: ignore[no-untyped-def]
 def load(path):  # type: ignore[no-untyped-def]
     cfg = json.load(open(path + ".json")) if os.path.exists(path + ".json") else {}
     net = RoomNet(height=cfg.get("height", False))
-    net.load_state_dict(torch.load(path, weights_only=True))
+    if path.endswith(".safetensors"):  # the committed net B: docs/results/f3_val/2026-12-22d/
+        from safetensors.torch import load_file
+
+        net.load_state_dict(load_file(path))
+    else:
+        net.load_state_dict(torch.load(path, weights_only=True))
     return net.eval()
 
 
