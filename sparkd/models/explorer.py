@@ -11,6 +11,7 @@ with nothing left to explore it turns to look behind. Constants as in the 2026-1
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 from scipy import ndimage
@@ -30,18 +31,24 @@ class Explorer:
     """Frontier waypoints on the robot's own map (`self.map`, updated by the caller)."""
 
     def __init__(
-        self, fov_deg: float, turn_weight_m: float = 0.0, away_weight: float = 0.0
+        self,
+        fov_deg: float,
+        turn_weight_m: float = 0.0,
+        away_weight: float = 0.0,
+        frontier_cost: Callable[[np.ndarray], float] | None = None,
     ) -> None:
         """`turn_weight_m`: frontier cost, metres per radian between the robot's heading and the
         frontier's bearing (0: the robot's heading does not count); `away_weight`: a frontier
         costs this many metres less per metre it lies from the episode's start (in [0, 1): the
-        target is rarely in the start's room)."""
+        target is rarely in the start's room); `frontier_cost`: metres added to a frontier's
+        cost from its world xy (e.g. its distance to a room of the named kind; None: nothing)."""
         if turn_weight_m < 0.0:
             raise ValueError(f"turn_weight_m must be >= 0, got {turn_weight_m}")
         if not 0.0 <= away_weight < 1.0:
             raise ValueError(f"away_weight must be in [0, 1), got {away_weight}")
         self.turn_weight_m = turn_weight_m
         self.away_weight = away_weight
+        self.frontier_cost = frontier_cost
         self.start = np.zeros(2)
         self.map = EgoMap(EgoMapConfig(fov_deg=fov_deg, margin_m=16.0))
         self.frontier: np.ndarray | None = None
@@ -121,6 +128,8 @@ class Explorer:
             if self.turn_weight_m > 0.0:
                 b = math.atan2(p[1] - xy[1], p[0] - xy[0]) - yaw
                 cost += self.turn_weight_m * abs((b + math.pi) % (2 * math.pi) - math.pi)
+            if self.frontier_cost is not None:
+                cost += float(self.frontier_cost(p))
             if cost < best_cost:
                 best, best_cost = p, cost
         return best

@@ -54,3 +54,20 @@ def test_the_away_weight_prefers_the_frontier_far_from_the_start(
 def test_an_away_weight_outside_0_1_is_refused(bad: float) -> None:
     with pytest.raises(ValueError, match="away_weight"):
         Explorer(90.0, away_weight=bad)
+
+
+@pytest.mark.parametrize(("ahead_cost", "side"), [(0.0, -1.0), (3.0, -1.0), (-3.0, 1.0)])
+def test_a_frontier_cost_hook_moves_the_pick(ahead_cost: float, side: float) -> None:
+    """The hook adds metres per frontier from its world xy: a bonus for the frontier ahead (3.5 m
+    away) beats the nearest one behind (2 m); a penalty keeps the pick behind."""
+    seen: list[np.ndarray] = []
+
+    def cost(p: np.ndarray) -> float:
+        seen.append(p.copy())
+        return ahead_cost if p[0] > 0 else 0.0
+
+    e = Explorer(90.0, frontier_cost=cost)
+    _corridor(e)
+    e.waypoint(np.array([0.0, 0.0, 0.0]), None)
+    assert e.frontier is not None and np.sign(e.frontier[0]) == side
+    assert {float(np.sign(p[0])) for p in seen} == {-1.0, 1.0}  # asked about both frontiers
