@@ -26,7 +26,6 @@ from pathlib import Path
 
 import numpy as np
 import torch
-from scipy import ndimage
 from scipy.spatial import cKDTree
 
 sys.path.insert(0, str(Path(__file__).parent))
@@ -42,7 +41,6 @@ from sparkd.models.evidence import DEPTH_MAX, MARGIN_M, RES_M, block_depth, bloc
 from sparkd.models.planner import FlowPlanner  # noqa: E402
 from sparkd.models.vlm import VlmReasoner  # noqa: E402
 from sparkd.sim.episodes import make_episodes  # noqa: E402
-from sparkd.sim.geodesic import geodesic_field  # noqa: E402
 from sparkd.sim.instructions import target_room  # noqa: E402
 from sparkd.train.evaluate import episode_line, run_vln  # noqa: E402
 
@@ -117,41 +115,18 @@ class RoomEvidence:
 
 
 class Explorer(explorer_mod.Explorer):
+    """The shipped frontier pick with `frontier_cost` = the straight distance to the nearest cell
+    that reads as the named kind (re-read at every pick; none: as shipped). Until 981ea28 this
+    recipe copied `Explorer._pick` with that term added; the results were made with the copy."""
+
     rooms = None
 
     def _pick(self, xy, head_world, yaw):  # type: ignore[no-untyped-def]
         tree = self.rooms.named_tree() if self.rooms is not None else None
-        if tree is None:
-            return super()._pick(xy, head_world, yaw)
-        made["search_picks"] = made.get("search_picks", 0) + 1
-        m = self.map
-        occ = m.occupancy
-        known_free = (m._kept < 0) & ~occ
-        unknown = (m._kept == 0) & (m._fading == 0)
-        front = known_free & ndimage.binary_dilation(unknown)
-        lab, k_n = ndimage.label(front, structure=np.ones((3, 3)))
-        if k_n == 0:
-            return None
-        free = m._free(xy, m.cfg.inflate_m, occ)
-        field = geodesic_field(free, m._origin, m.cfg.resolution, xy)
-        best, best_cost = None, math.inf
-        sizes = ndimage.sum(front, lab, np.arange(1, k_n + 1))
-        for k in np.nonzero(sizes >= explorer_mod.MIN_CLUSTER)[0]:
-            cells = lab == k + 1
-            d = np.where(cells, field, np.inf)
-            i = int(np.argmin(d))
-            dist = float(d.flat[i])
-            if not np.isfinite(dist) or dist < explorer_mod.MIN_DIST_M:
-                continue
-            r, c = np.unravel_index(i, d.shape)
-            p = m._origin + (np.array([c, r]) + 0.5) * m.cfg.resolution
-            cost = dist + float(tree.query(p)[0])
-            if head_world is not None:
-                b = math.atan2(p[1] - xy[1], p[0] - xy[0]) - head_world
-                cost += explorer_mod.HEAD_WEIGHT_M * abs((b + math.pi) % (2 * math.pi) - math.pi)
-            if cost < best_cost:
-                best, best_cost = p, cost
-        return best
+        self.frontier_cost = None if tree is None else (lambda p: float(tree.query(p)[0]))
+        if tree is not None:
+            made["search_picks"] = made.get("search_picks", 0) + 1
+        return super()._pick(xy, head_world, yaw)
 
 
 class Seeker(seeker_mod.Seeker):
