@@ -50,6 +50,8 @@ reasoner:
   detector_checkpoint: null  # seek: null = the shipped target detector
   seek_size_check: true   # seek: no stop at an object whose measured top does not fit the name
   seek_turn_clamp_deg: null  # seek: the answer names no heading further off (deg); null = as it lies
+  seek_room_net: false    # seek: search toward / refuse estimates outside the named room (room recogniser)
+  room_net_checkpoint: null  # seek_room_net: null = the shipped room recogniser
 latency:
   model: zero           # zero | measured | profile:NAME (configs/latency/NAME.yaml)
   scale: 1.0            # multiplies measured costs

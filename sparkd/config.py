@@ -171,6 +171,17 @@ class ReasonerSettings(Section):
     # seek: the answer names no heading further off the robot's than this many degrees (the
     # seeker's `turn_clamp_deg`; None: the waypoint's bearing as it lies)
     seek_turn_clamp_deg: float | None = Field(default=None, gt=0.0, le=180.0)
+    # seek: the room recogniser (`sparkd.models.room_net`) steers the search toward the room the
+    # instruction names and refuses estimates it reads as another room (the seeker's `room_net`)
+    seek_room_net: bool = False
+    room_net_checkpoint: Path | None = None  # seek_room_net: None = the shipped room recogniser
+
+    @field_validator("detector_checkpoint", "room_net_checkpoint")
+    @classmethod
+    def _checkpoint(cls, value: Path | None) -> Path | None:
+        if value is not None and not (Path(value) / "model.safetensors").is_file():
+            raise ValueError(f"{value} is not a checkpoint folder (no model.safetensors in it)")
+        return value
 
     @field_validator("stream_layers")
     @classmethod

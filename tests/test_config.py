@@ -156,6 +156,12 @@ def test_the_seek_front_end_is_a_reasoner_option() -> None:
     for bad in (0, 181):
         with pytest.raises(ConfigError, match="seek_turn_clamp_deg"):
             resolve_config(overrides={"reasoner.seek_turn_clamp_deg": bad})
+    room = resolve_config(overrides={"reasoner.seek_room_net": True})
+    assert room.reasoner.seek_room_net and room.reasoner.room_net_checkpoint is None
+    assert not resolve_config().reasoner.seek_room_net  # opt-in
+    for key in ("reasoner.room_net_checkpoint", "reasoner.detector_checkpoint"):
+        with pytest.raises(ConfigError, match=r"no model\.safetensors"):
+            resolve_config(overrides={key: "/nonexistent"})
     with pytest.raises(ConfigError, match="'vlm' or 'seek'"):
         resolve_config(overrides={"reasoner.front_end": "seak"})
     hf = {"reasoner.backend": "hf", "reasoner.model_path": "/m", "reasoner.bridge_checkpoint": "/b"}

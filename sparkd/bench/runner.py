@@ -344,7 +344,8 @@ def models_in_use() -> dict[str, str]:
     "checkpoint:PATH", then the shims that are on ("turn", "slot_turn" or "slot_turn:PATH" for
     another intent probe), comma-separated; reasoner: "shipped", or the checkpoints that replace the shipped ones
     ("vlm:PATH", "hf:PATH", "bridge:PATH", "meanpool:PATH", "front_end:seek", "detector:PATH",
-    "seek_size_check", "seek_turn_clamp_deg:DEG", comma-separated)."""
+    "seek_size_check", "seek_turn_clamp_deg:DEG", "seek_room_net" or "seek_room_net:PATH",
+    comma-separated)."""
     from sparkd.config import resolve_config
 
     cfg = resolve_config()
@@ -364,6 +365,9 @@ def models_in_use() -> dict[str, str]:
             parts.append("seek_size_check")
         if r.seek_turn_clamp_deg is not None:
             parts.append(f"seek_turn_clamp_deg:{r.seek_turn_clamp_deg:g}")
+        if r.seek_room_net:
+            path = r.room_net_checkpoint
+            parts.append("seek_room_net" if path is None else f"seek_room_net:{path}")
     planner = [f"checkpoint:{p.checkpoint}" if p.checkpoint is not None else p.variant]
     if p.turn:
         planner.append("turn")

@@ -1,8 +1,8 @@
-"""`sparkd train {data,planner,critic,vlm,bridge,distill,detector,all}`: reproduce the shipped
-checkpoints.
+"""`sparkd train {data,planner,critic,vlm,bridge,distill,detector,room_net,all}`: reproduce the
+shipped checkpoints.
 
-Data comes only from the train split (`data`; the detector stage renders its own frames of train
-scenes, and checks itself on val scenes); checkpoints are written to `--out` (default: the shipped
+Data comes only from the train split (`data`; the detector and room_net stages render their own
+frames of train scenes, and check themselves on val scenes); checkpoints are written to `--out` (default: the shipped
 `sparkd/assets/`), with resumable training state next to them (`--resume`).
 """
 
@@ -17,7 +17,7 @@ from typing import Any
 
 log = logging.getLogger("sparkd.train")
 
-STAGES = ("data", "planner", "critic", "vlm", "bridge", "distill", "detector", "all")
+STAGES = ("data", "planner", "critic", "vlm", "bridge", "distill", "detector", "room_net", "all")
 DEFAULT_STEPS = {
     "planner": 600,
     "critic": 1200,
@@ -26,6 +26,7 @@ DEFAULT_STEPS = {
     "bridge_meanpool": 600,
     "distill": 3000,
     "detector": 1000,
+    "room_net": 2000,
 }
 DEFAULT_EPISODES = {"pointnav": 150, "vln": 250}
 # detector stage: frames of the scenes of train VLN episodes 0..scenes-1, `poses` each; held out:
@@ -36,6 +37,12 @@ DEFAULT_DETECTOR = {"scenes": 200, "poses": 50, "held": 20}
 DETECTOR_HELD_OFFSET = 9000
 DETECTOR_HELD_POSES = 50
 DETECTOR_DATA_SEED = 17  # the recipe's frames (+ --seed)
+# room_net stage: frames of the scenes of train VLN episodes 0..scenes-1, `poses` each; held out:
+# the scenes of val episodes 9600.. (the recipe's calibration frames), ROOM_HELD_POSES each. The
+# shipped recogniser: 1000 scenes x 60 poses, 6000 steps (docs/recipes/2026-12-22d, 33 min)
+DEFAULT_ROOM = {"scenes": 200, "poses": 60, "held": 20}
+ROOM_HELD_OFFSET = 9600
+ROOM_HELD_POSES = 40
 
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -130,6 +137,29 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         "input channel, `DetectorConfig.height`), from which an object's top, so its kind, reads "
         "directly",
     )
+    r = DEFAULT_ROOM
+    p.add_argument(
+        "--room-scenes",
+        type=int,
+        default=r["scenes"],
+        help=f"room_net stage: train scenes, those of train VLN episodes 0..N-1 (default "
+        f"{r['scenes']}; the shipped recogniser's recipe: 1000). Frames are cached in --data-dir",
+    )
+    p.add_argument(
+        "--room-poses",
+        type=int,
+        default=r["poses"],
+        help=f"room_net stage: random poses (frames) per train scene (default {r['poses']}: "
+        f"{r['scenes'] * r['poses']} frames; with {DEFAULT_STEPS['room_net']} steps x 64 the "
+        "stage takes ~10 min on 2 cores)",
+    )
+    p.add_argument(
+        "--room-held",
+        type=int,
+        default=r["held"],
+        help=f"room_net stage: val scenes (of val episodes {ROOM_HELD_OFFSET}..) for the held-out "
+        f"block accuracy in train.json, {ROOM_HELD_POSES} frames each (default {r['held']}; 0: none)",
+    )
     p.set_defaults(func=run)
 
 
@@ -176,10 +206,15 @@ def run(args: argparse.Namespace) -> int:
         )
     root = Path(args.out) if args.out else ASSETS
     ddir = Path(args.data_dir)
-    every = ["data", "planner", "critic", "vlm", "bridge", "distill", "detector"]
+    every = ["data", "planner", "critic", "vlm", "bridge", "distill", "detector", "room_net"]
     stages = every if args.stage == "all" else [args.stage]
     if "detector" in stages:
         _check_detector_flags(args)
+    if "room_net" in stages and (args.room_scenes < 1 or args.room_poses < 1 or args.room_held < 0):
+        raise SystemExit(
+            f"--room-scenes ({args.room_scenes}) and --room-poses ({args.room_poses}) must be "
+            f">= 1, --room-held ({args.room_held}) >= 0"
+        )
     report: dict[str, Any] = {}
     t0 = time.monotonic()
     for stage in stages:
@@ -224,6 +259,8 @@ def _run_stage(stage: str, args: argparse.Namespace, root: Path, ddir: Path) -> 
         return _data(args)
     if stage == "detector":
         return _detector(args, root, ddir)
+    if stage == "room_net":
+        return _room_net(args, root, ddir)
     from sparkd.train.data import load
 
     pn_path, vln_path = ddir / "train_pointnav.npz", ddir / "train_vln.npz"
@@ -497,4 +534,58 @@ def _detector(args: argparse.Namespace, root: Path, ddir: Path) -> dict[str, Any
     )
     det.save(str(out), train_meta=meta)
     log.info("detector saved to %s (held out: %s)", out, meta.get("held_out"))
+    return meta
+
+
+def _room_frames(
+    split: str, scenes: int, poses: int, offset: int, ddir: Path
+) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Rendered room-labelled frames and their description, from the cache file whose name holds
+    every generation argument (the frames are deterministic), else generated and cached."""
+    from tqdm import tqdm
+
+    from sparkd.train.room_net import gen_room_data, load_room_data, save_room_data
+
+    path = ddir / f"room_{split}_{offset}+{scenes}x{poses}.npz"
+    desc = {
+        "split": split,
+        "episodes": f"vln {split} {offset}..{offset + scenes - 1}",
+        "poses_per_scene": poses,
+        "file": str(path),
+    }
+    if path.exists():
+        log.info("room frames: reusing %s (delete it to render them again)", path)
+        return load_room_data(path), desc
+    with tqdm(total=scenes, desc=f"room data[{split}]", dynamic_ncols=True) as bar:
+        data = gen_room_data(split, scenes, poses, offset, progress=bar.update)
+    save_room_data(path, data)
+    return data, desc
+
+
+def _room_net(args: argparse.Namespace, root: Path, ddir: Path) -> dict[str, Any]:
+    """The room recogniser (`sparkd.train.room_net`) from scratch on frames of train scenes;
+    checked on frames of val scenes (`--room-held`), never the test split."""
+    from sparkd.train.common import state_file
+    from sparkd.train.room_net import train_room_net
+
+    train, desc = _room_frames("train", args.room_scenes, args.room_poses, 0, ddir)
+    held = None
+    if args.room_held:
+        held, held_desc = _room_frames(
+            "val", args.room_held, ROOM_HELD_POSES, ROOM_HELD_OFFSET, ddir
+        )
+        desc = {**desc, "held_out": held_desc}
+    out = root / "room_net"
+    rec, meta = train_room_net(
+        train,
+        _steps(args, "room_net"),
+        held=held,
+        seed=args.seed,
+        state_path=state_file(out, ddir / "state"),
+        resume=args.resume,
+        progress=True,
+        data_meta=desc,
+    )
+    rec.save(str(out), train_meta=meta)
+    log.info("room_net saved to %s (held out: %s)", out, meta.get("held_out"))
     return meta

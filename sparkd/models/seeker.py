@@ -34,6 +34,13 @@ own depth); at the stop, the measurements of the estimate's object must fit the 
 (`SizePrior.check`, tops counted on train scenes), else the estimate is refuted and the search
 goes on — a green plant (1.3 m) is not the green couch (0.85 m).
 
+Opt-in `room_net` (`reasoner.seek_room_net`): for an instruction that names a room, the room
+recogniser's blocks (`sparkd.models.room_net`) are folded into `RoomEvidence` every step; the
+frontier search adds to each frontier's cost its distance to the nearest cell that reads as the
+named room, and an estimate whose surroundings read as another room is refuted (counted in
+`room_vetoes`). Over 240 paired fresh val episodes: +3.3 [+0.0, +7.1] SR, 14 up, 6 down
+(docs/models.md, session of 2026-12-22 08:26 UTC).
+
 Nothing privileged: the instruction's text, the robot's own RGB-D and pose. Constants as fixed
 before the first run of the 2026-12-21b/c recipes (`evidence_seek.py`, `seek_stream.py`); the
 size check's in `sparkd.models.extent`, chosen on val views (docs/models.md, 2026-12-22).
@@ -52,6 +59,8 @@ from sparkd.models.evidence import TargetEvidence
 from sparkd.models.explorer import Explorer
 from sparkd.models.extent import Extent, SizePrior, measure
 from sparkd.models.reasoning import ReasoningLabels
+from sparkd.models.room_evidence import RoomEvidence
+from sparkd.models.room_net import RoomRecogniser
 from sparkd.models.rooms import RoomPrior
 from sparkd.sim.instructions import stated_direction, target_phrase, target_room
 
@@ -99,6 +108,7 @@ class Seeker:
         turn_clamp_deg: float | None = None,
         explore_turn_weight_m: float = 0.0,
         explore_away_weight: float = 0.0,
+        room_net: RoomRecogniser | None = None,
     ) -> None:
         """`direction_filter`: no target where the instruction's stated direction says it is
         not; `room_check`: refuse an estimate beside an object the named room cannot hold
@@ -109,7 +119,9 @@ class Seeker:
         answer never names a heading further off the robot's than this (the waypoint is seen at
         most this far to the side; None: as it lies); `explore_turn_weight_m`: the frontier search's
         cost of a frontier off the robot's heading, metres per radian; `explore_away_weight`: its
-        bonus per metre from the start (`Explorer`)."""
+        bonus per metre from the start (`Explorer`); `room_net`: search toward, and refuse
+        estimates outside, the room the instruction names as this recogniser reads it (an
+        instruction naming no room, or one the recogniser does not know: no effect)."""
         if turn_clamp_deg is not None and not 0.0 < turn_clamp_deg <= 180.0:
             raise ValueError(f"turn_clamp_deg must be in (0, 180], got {turn_clamp_deg}")
         phrase = target_phrase(instruction)
@@ -120,14 +132,24 @@ class Seeker:
         self.det = detector
         self.fov_deg = fov_deg
         pose = np.asarray(start_pose, np.float64)
-        self.explorer = Explorer(fov_deg, explore_turn_weight_m, explore_away_weight)
+        self.room = target_room(instruction)
+        self.room_net = room_net
+        self.rooms: RoomEvidence | None = None  # what the recogniser has read of the room kinds
+        if room_net is not None and self.room in room_net.cfg.labels:
+            kinds = len(room_net.cfg.labels)
+            self.rooms = RoomEvidence(pose[:2], fov_deg, kinds, room_net.label_index(self.room))
+        self.explorer = Explorer(
+            fov_deg,
+            explore_turn_weight_m,
+            explore_away_weight,
+            frontier_cost=self.rooms.distance_to_named if self.rooms is not None else None,
+        )
         self.explorer.reset(pose[:2])
         self.evidence = TargetEvidence(pose[:2], fov_deg, detector.cfg.pos_weight)
         d = stated_direction(instruction)
         self.head = float(pose[2]) + STATED_RAD[d] if d is not None else None
         if d is not None and direction_filter:
             self.evidence.restrict_to_direction(pose, d)
-        self.room = target_room(instruction)
         self.context: list[Query] = []  # queries of the objects the named room cannot hold
         if self.room is not None and room_check:
             room_prior = room_prior or shipped_room_prior()
@@ -138,6 +160,7 @@ class Seeker:
         self.context_ev = TargetEvidence(pose[:2], fov_deg, detector.cfg.pos_weight)
         self.last_context = -math.inf
         self.room_vetoes = 0
+        self.room_net_vetoes = 0  # of those, by the room recogniser's readings
         self.sizes = (size_prior or shipped_size_prior()) if size_check else None
         self.measured: list[tuple[np.ndarray, Extent]] = []  # (world xy, extent) of the target
         self.size_vetoes = 0
@@ -163,6 +186,8 @@ class Seeker:
         self.last_step, self.steps = t, self.steps + 1
         pose = self.pose = np.asarray(pose, np.float64)
         depth = np.asarray(depth, np.float32)
+        if self.rooms is not None and self.room_net is not None:
+            self.rooms.update(pose, depth, self.room_net.probs(rgb, depth))
         self.explorer.map.update(depth, pose, t)
         det = self.det.detect(rgb, depth, self.query)
         self.seen = (det.visible, det.blocks)
@@ -195,8 +220,12 @@ class Seeker:
         return self.sizes.check(self.query.name, near)
 
     def other_room(self, xy: np.ndarray) -> bool:
-        """Does an object the named room cannot hold stand within CONTEXT_M of `xy` (not
+        """Do the room recogniser's readings around `xy` say another room than the named one,
+        or does an object the named room cannot hold stand within CONTEXT_M of `xy` (not
         within OWN_M: the estimate's own surface)?"""
+        if self.rooms is not None and self.rooms.refutes(xy):
+            self.room_net_vetoes += 1
+            return True
         if not self.context:
             return False
         ce = self.context_ev

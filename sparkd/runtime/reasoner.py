@@ -104,12 +104,18 @@ class Reasoner:
             self.size_check = bool(rcfg.get("seek_size_check", True))
             clamp = rcfg.get("seek_turn_clamp_deg")
             self.turn_clamp_deg = float(clamp) if clamp is not None else None
+            self.room_net: Any = None
+            if rcfg.get("seek_room_net", False):
+                from sparkd.models.room_net import RoomRecogniser
+
+                path = rcfg.get("room_net_checkpoint")
+                self.room_net = RoomRecogniser.load(str(path) if path is not None else None)
             xattn_path = xattn_path or str(asset_dir("bridge_label"))
         self.seeker: Any = None  # the episode's Seeker (front_end seek)
         self._seeker_episode = ""
         self.seek_no_target = 0  # episodes whose instruction names no target the seeker knows
         # of the seekers of past episodes
-        self._seek_past = {"refuted": 0, "room_vetoes": 0, "size_vetoes": 0}
+        self._seek_past = {"refuted": 0, "room_vetoes": 0, "room_net_vetoes": 0, "size_vetoes": 0}
         self.say_refused = 0  # front-end answers with a word outside the VLM's vocabulary
         self._bridge_paths = {
             "xattn": xattn_path,
@@ -204,6 +210,7 @@ class Reasoner:
                     self.fov_deg,
                     size_check=self.size_check,
                     turn_clamp_deg=self.turn_clamp_deg,
+                    room_net=self.room_net,
                 )
             except QueryError as e:
                 self.seek_no_target += 1
@@ -214,7 +221,8 @@ class Reasoner:
 
     def seek_count(self, what: str) -> int:
         """Estimates the seekers refused over all episodes: `refuted` (not sure on arrival),
-        `room_vetoes` (beside an object the named room cannot hold) or `size_vetoes` (sure, but
+        `room_vetoes` (beside an object the named room cannot hold, or, of those,
+        `room_net_vetoes`: where the room recogniser reads another room) or `size_vetoes` (sure, but
         of another size than the target's name)."""
         now = getattr(self.seeker, what) if self.seeker is not None else 0
         return self._seek_past[what] + int(now)
@@ -423,6 +431,7 @@ def main(comp: Component) -> None:
         "seek_no_target": float(r.seek_no_target),
         "seek_refuted": float(r.seek_count("refuted")),
         "seek_room_vetoes": float(r.seek_count("room_vetoes")),
+        "seek_room_net_vetoes": float(r.seek_count("room_net_vetoes")),
         "seek_size_vetoes": float(r.seek_count("size_vetoes")),
         "say_refused": float(r.say_refused),
     }

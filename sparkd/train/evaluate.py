@@ -21,6 +21,7 @@ from sparkd.models.egomap import EgoMap, EgoMapConfig
 from sparkd.models.intent import SlotTurn
 from sparkd.models.planner import FlowPlanner, PlanResult, PointGoal, SlotGoal, retime
 from sparkd.models.recovery import RecoveryConfig, RouteTurn, StallRecovery, TurnConfig
+from sparkd.models.room_net import RoomRecogniser
 from sparkd.models.vlm import VlmReasoner
 from sparkd.models.walkers import WalkerWatch, WatchConfig
 
@@ -178,12 +179,14 @@ def run_vln(
     on_cycle: Callable[[float, str, int], None] | None = None,
     detector: TargetDetector | None = None,
     slot_turn: SlotTurn | None = None,
+    room_net: RoomRecogniser | None = None,
 ) -> tuple[EpisodeResult, float]:
     """VLN `stream`; returns the result and the early-vs-full heading agreement of its cycles.
 
     `detector`: the seek front-end (`sparkd.models.seeker`) says each cycle's answer, which the
     VLM streams teacher-forced (`generate(..., say=...)`); the front-end steps on every planner
-    frame. The heading agreement is then not measured (nan).
+    frame. The heading agreement is then not measured (nan). `room_net`: the front-end's room
+    recogniser (`Seeker(room_net=...)`; None: none).
 
     Cycles run back to back, as the reasoner process runs them (`sparkd.runtime.reasoner`): the
     next one starts once this one's last token is out and at least `cycle_s` after its start
@@ -202,7 +205,8 @@ def run_vln(
     if detector is not None:
         from sparkd.models.seeker import Seeker
 
-        seeker = Seeker(spec.instruction, detector, world.pose, float(world.settings.sim.fov_deg))
+        fov = float(world.settings.sim.fov_deg)
+        seeker = Seeker(spec.instruction, detector, world.pose, fov, room_net=room_net)
     frames: list[np.ndarray] = []
     hidden: list[np.ndarray] = []
     slots: np.ndarray | None = None

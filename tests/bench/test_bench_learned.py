@@ -162,3 +162,19 @@ def test_the_slot_turn_through_components(tmp_path: Path) -> None:
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=300, check=False, env=env)
     assert p.returncode != 0 and "needs reasoner.front_end seek" in p.stderr
     assert not (tmp_path / "vlm" / "results.jsonl").exists()
+
+
+def test_the_room_recogniser_through_components(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """`reasoner.seek_room_net`: the reasoner process loads the shipped room recogniser for its
+    seeker. Test episode 200000 names the lobby; the seeker still reaches the red couch and stops,
+    and the rows name the recogniser."""
+    monkeypatch.setenv("SPARKD_REASONER__SEEK_ROOM_NET", "true")
+    out = tmp_path / "room"
+    _bench(
+        out, "--task", "vln", "--methods", "stream", "--modes", "idealized", "--front-end", "seek"
+    )
+    (row,) = _check_rows(out, {("vln", "stream", "idealized")})
+    assert row["reasoner"] == "front_end:seek,seek_size_check,seek_room_net"
+    assert row["end_reason"] == "stop" and row["SR"] == 100.0 and row["NE"] <= 3.0
