@@ -9,7 +9,8 @@ N (the sum over kinds) how many block views it got. For the room an instruction 
 * `named_cells`: the centres of cells that read as it (N >= CELL_N, P >= GOOD_P), for the
   frontier search's cost (`distance_to_named`);
 * `refutes(xy)`: the cells within REGION_M of `xy`, summed, read as another kind (N >= REGION_N
-  and P(named) < VETO_P): an estimate there is not in the named room.
+  and P(named) < VETO_P): an estimate there is not in the named room. `accept` widens "named"
+  for this test to kinds the recogniser confuses with it (P(named or those) < VETO_P).
 
 Constants fixed from the recogniser's calibration on val frames before its first closed-loop
 run (docs/recipes/2026-12-22d/room_seek.py, whose results this module reproduces).
@@ -38,6 +39,7 @@ class RoomEvidence:
         self.n = int(2 * MARGIN_M / RES_M)
         self.S = np.zeros((self.n, self.n, kinds), np.float32)  # (rows = y, cols = x, K)
         self.named = named
+        self.accept: tuple[int, ...] = (named,)  # kinds whose mass `refutes` counts as named's
         self.fov_deg = fov_deg
         self._tree: cKDTree | None = None
         self._dirty = True
@@ -81,12 +83,12 @@ class RoomEvidence:
         return float(self._tree.query(np.asarray(xy, np.float64))[0])
 
     def region(self, xy: np.ndarray) -> tuple[float, float]:
-        """P(named kind) and N of the cells within REGION_M (a square) of `xy`, summed."""
+        """P(`accept` kinds) and N of the cells within REGION_M (a square) of `xy`, summed."""
         rr = math.ceil(REGION_M / RES_M)
         c0, r0 = np.floor((np.asarray(xy, np.float64) - self.origin) / RES_M).astype(int)
         win = self.S[max(r0 - rr, 0) : max(r0 + rr + 1, 0), max(c0 - rr, 0) : max(c0 + rr + 1, 0)]
         tot = float(win.sum())
-        return (float(win[..., self.named].sum()) / tot if tot > 0 else 0.0), tot
+        return (float(win[..., list(self.accept)].sum()) / tot if tot > 0 else 0.0), tot
 
     def refutes(self, xy: np.ndarray) -> bool:
         """Do the surroundings of `xy` read as another room than the named one?"""

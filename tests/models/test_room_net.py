@@ -65,6 +65,9 @@ def test_room_evidence_places_blocks_at_their_depth_and_reads_the_named_room() -
     _, n = other.region(np.array([3.0, 0.0]))
     assert n >= rmod.REGION_N  # one frame's 256 blocks on a 3 m wall's few cells
     assert other.refutes(np.array([3.0, 0.0]))
+    other.accept = (3, 7)  # a kind the recogniser confuses with the named one: no veto
+    assert not other.refutes(np.array([3.0, 0.0]))
+    other.accept = (3,)
     assert not other.refutes(np.array([-3.0, 0.0]))  # behind: never seen
     assert not other.refutes(np.array([99.0, 99.0]))  # off the grid
     with pytest.raises(ValueError, match="named room index"):
