@@ -68,10 +68,13 @@ def seek_benchmark(min_steps: int = 300) -> dict[str, dict[str, float]]:
     """The seek front-end's cost per observation (`Seeker.step`: detector, evidence, own map,
     search / approach decisions) on the frames of val VLN episodes driven by the pathfollower
     (a step every 0.1 s), for instructions that name the target's colour (one query) and bare
-    names (every colour in one batch); `Seeker.answer`; and the size check's `measure` on the
-    frames in which the detector sees the target."""
+    names (every colour in one batch); `Seeker.answer`; the size check's `measure` on the
+    frames in which the detector sees the target; and the opt-in room recogniser's cost per frame
+    (`RoomRecogniser.probs` + `RoomEvidence.update`, `reasoner.seek_room_net`)."""
     from sparkd.models.detector import TargetDetector
     from sparkd.models.extent import measure
+    from sparkd.models.room_evidence import RoomEvidence
+    from sparkd.models.room_net import RoomRecogniser
     from sparkd.models.seeker import Seeker
     from sparkd.sim.controllers import make_controller
     from sparkd.sim.episodes import make_episodes
@@ -79,6 +82,8 @@ def seek_benchmark(min_steps: int = 300) -> dict[str, dict[str, float]]:
     from sparkd.sim.world import World
 
     det = TargetDetector.load()
+    rec = RoomRecogniser.load()
+    rooms_t: list[float] = []
     ts: dict[str, list[float]] = {"colour": [], "bare": []}
     answers: list[float] = []
     sizes: list[float] = []
@@ -89,6 +94,7 @@ def seek_benchmark(min_steps: int = 300) -> dict[str, dict[str, float]]:
         world = World(spec)
         ctrl = make_controller("pathfollower", world)
         seeker = Seeker(spec.instruction, det, world.pose, float(world.settings.sim.fov_deg))
+        rooms = RoomEvidence(world.pose[:2], float(world.settings.sim.fov_deg), 12, 0)
         traj = None
         for tick in range(400):
             if world.done:
@@ -107,6 +113,9 @@ def seek_benchmark(min_steps: int = 300) -> dict[str, dict[str, float]]:
                     t0 = time.perf_counter()
                     measure(obs.depth, blocks)
                     sizes.append(time.perf_counter() - t0)
+                t0 = time.perf_counter()
+                rooms.update(np.asarray(world.pose), obs.depth, rec.probs(obs.rgb, obs.depth))
+                rooms_t.append(time.perf_counter() - t0)
                 traj = ctrl.plan(world)
             world.step(traj)
         if all(len(v) >= min_steps for v in ts.values()):
@@ -114,6 +123,7 @@ def seek_benchmark(min_steps: int = 300) -> dict[str, dict[str, float]]:
     out = {}
     named = {f"seek front-end step ({k})": v for k, v in ts.items()}
     named |= {"seek front-end answer": answers, "seek size check: measure one frame": sizes}
+    named |= {"seek room recogniser: probs + evidence, one frame": rooms_t}
     for name, v in named.items():
         a = np.asarray(v) * 1e3
         out[name] = {
@@ -188,8 +198,14 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", default=None, help="write the results here")
     ap.add_argument("--repeats", type=int, default=50)
+    ap.add_argument(
+        "--only", choices=("all", "seek"), default="all", help="seek: the seek front-end alone"
+    )
     args = ap.parse_args()
     torch.set_num_threads(1)
+    if args.only == "seek":
+        _report(seek_benchmark(), args.json)
+        return 0
 
     from sparkd.models.bridge import LatentBridge
     from sparkd.models.planner import FlowPlanner, PointGoal, SlotGoal
@@ -267,16 +283,20 @@ def main() -> int:
         res["slot turn: intent probe + shim, one plan"] = timeit(lambda: shim.step(s), args.repeats)
     except FileNotFoundError:
         print("no shipped intent probe (python -m sparkd.train.intent): slot turn not timed")
+    _report(res, args.json)
+    return 0
+
+
+def _report(res: dict[str, dict[str, float]], path: str | None) -> None:
     print(f"{'benchmark':48s} {'p50 ms':>9s} {'p99 ms':>9s}  extra")
     for name, r in res.items():
         extra = {k: round(v, 3) for k, v in r.items() if k not in ("p50_ms", "p99_ms", "mean_ms")}
         p50 = f"{r['p50_ms']:9.3f}" if "p50_ms" in r else " " * 9
         p99 = f"{r['p99_ms']:9.3f}" if "p99_ms" in r else " " * 9
         print(f"{name:48s} {p50} {p99}  {extra if extra else ''}")
-    if args.json:
-        with open(args.json, "w") as f:
+    if path:
+        with open(path, "w") as f:
             json.dump({"threads": 1, "results": res}, f, indent=2)
-    return 0
 
 
 if __name__ == "__main__":

@@ -38,8 +38,9 @@ Opt-in `room_net` (`reasoner.seek_room_net`): for an instruction that names a ro
 recogniser's blocks (`sparkd.models.room_net`) are folded into `RoomEvidence` every step; the
 frontier search adds to each frontier's cost its distance to the nearest cell that reads as the
 named room, and an estimate whose surroundings read as another room is refuted (counted in
-`room_vetoes`). Over 240 paired fresh val episodes: +3.3 [+0.0, +7.1] SR, 14 up, 6 down
-(docs/models.md, session of 2026-12-22 08:26 UTC).
+`room_vetoes`). Off by default: +1.9 [−1.1, +5.0] SR over 360 paired val episodes, 20 up, 13
+down, with +2.5 [+0.0, +5.0] contact; the veto decides nearly every flip, both ways
+(docs/models.md, sessions of 2026-12-22 08:26 and 11:14 UTC).
 
 Nothing privileged: the instruction's text, the robot's own RGB-D and pose. Constants as fixed
 before the first run of the 2026-12-21b/c recipes (`evidence_seek.py`, `seek_stream.py`); the
