@@ -9,6 +9,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import logging
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TypeVar
 
@@ -20,6 +21,7 @@ log = logging.getLogger(__name__)
 ASSETS = Path(__file__).resolve().parent.parent / "assets"
 
 C = TypeVar("C")
+M = TypeVar("M", bound=nn.Module)
 
 
 def asset_dir(name: str) -> Path:
@@ -79,6 +81,19 @@ def resolve(path: str | Path | None, name: str) -> Path | None:
     return None
 
 
+def load_net(
+    path: str | Path | None, name: str, config_cls: type[C], net_cls: Callable[[C], M]
+) -> M:
+    """`net_cls(config)` with the weights of the checkpoint `path`, else of the shipped asset
+    `name`, else (nothing shipped) a random initialisation of the default config."""
+    ckpt = resolve(path, name)
+    if ckpt is None:
+        return net_cls(config_cls())
+    net = net_cls(config_from_dict(config_cls, read_config(ckpt)))
+    load_weights(ckpt, net)
+    return net
+
+
 def param_count(model: nn.Module) -> int:
     return sum(p.numel() for p in model.parameters())
 
@@ -94,6 +109,7 @@ __all__ = [
     "ASSETS",
     "asset_dir",
     "config_from_dict",
+    "load_net",
     "load_weights",
     "param_count",
     "read_config",

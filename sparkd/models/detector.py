@@ -24,15 +24,7 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
-from sparkd.models.checkpoint import (
-    config_from_dict,
-    load_weights,
-    param_count,
-    read_config,
-    resolve,
-    save_checkpoint,
-    set_eval,
-)
+from sparkd.models.checkpoint import load_net, param_count, save_checkpoint, set_eval
 from sparkd.sim.instructions import COLOR_WORDS, OBJECT_WORDS
 
 DEPTH_MAX_M = 5.0  # depth is clipped here and scaled to [0, 1]
@@ -156,12 +148,7 @@ class TargetDetector:
 
     @classmethod
     def load(cls, path: str | None = None) -> TargetDetector:
-        ckpt = resolve(path, cls.name)
-        if ckpt is None:
-            return cls(DetectorNet(DetectorConfig()))
-        net = DetectorNet(config_from_dict(DetectorConfig, read_config(ckpt)))
-        load_weights(ckpt, net)
-        return cls(net)
+        return cls(load_net(path, cls.name, DetectorConfig, DetectorNet))
 
     def save(self, path: str, train_meta: dict[str, object] | None = None) -> None:
         save_checkpoint(path, self.net, self.cfg, train_meta=train_meta)

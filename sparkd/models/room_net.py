@@ -22,15 +22,7 @@ import torch
 import torch.nn.functional as F
 from torch import nn
 
-from sparkd.models.checkpoint import (
-    config_from_dict,
-    load_weights,
-    param_count,
-    read_config,
-    resolve,
-    save_checkpoint,
-    set_eval,
-)
+from sparkd.models.checkpoint import load_net, param_count, save_checkpoint, set_eval
 from sparkd.models.detector import height_channel, rgbd_tensor
 from sparkd.sim.furniture import ROOM_OBJECTS
 
@@ -100,12 +92,7 @@ class RoomRecogniser:
     @classmethod
     def load(cls, path: str | None = None) -> RoomRecogniser:
         """The checkpoint at `path`, else the shipped one (a random net when none is shipped)."""
-        ckpt = resolve(path, cls.name)
-        if ckpt is None:
-            return cls(RoomNet(RoomNetConfig()))
-        net = RoomNet(config_from_dict(RoomNetConfig, read_config(ckpt)))
-        load_weights(ckpt, net)
-        return cls(net)
+        return cls(load_net(path, cls.name, RoomNetConfig, RoomNet))
 
     def save(self, path: str, train_meta: dict[str, object] | None = None) -> None:
         save_checkpoint(path, self.net, self.cfg, train_meta=train_meta)

@@ -29,7 +29,7 @@ import torch
 import torch.nn.functional as F
 
 from sparkd.models.detector import DetectorConfig, DetectorNet, TargetDetector, detector_input
-from sparkd.train.common import load_state, metadata, save_state
+from sparkd.train.common import load_arrays, load_state, metadata, save_arrays, save_state
 
 log = logging.getLogger(__name__)
 
@@ -164,18 +164,11 @@ def gen_detector_data(
 
 def save_detector_data(path: str | Path, data: dict[str, np.ndarray]) -> Path:
     """Write `gen_detector_data`'s arrays to a compressed .npz (no pickle)."""
-    out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(out.name + ".tmp.npz")  # a killed run leaves no half-written file
-    arrays: dict[str, Any] = dict(data)
-    np.savez_compressed(tmp, **arrays)
-    tmp.replace(out)
-    return out
+    return save_arrays(path, data)
 
 
 def load_detector_data(path: str | Path) -> dict[str, np.ndarray]:
-    with np.load(path, allow_pickle=False) as z:
-        return {k: z[k] for k in z.files}
+    return load_arrays(path)
 
 
 # --- labels ---------------------------------------------------------------------------------

@@ -31,7 +31,7 @@ import torch.nn.functional as F
 
 from sparkd.models.room_net import RoomNet, RoomNetConfig, RoomRecogniser, room_input
 from sparkd.sim.render import PEDESTRIAN_ID, WALL_ID
-from sparkd.train.common import fit, metadata
+from sparkd.train.common import fit, load_arrays, metadata, save_arrays
 
 log = logging.getLogger(__name__)
 
@@ -138,17 +138,11 @@ def gen_room_data(
 
 def save_room_data(path: str | Path, data: dict[str, np.ndarray]) -> Path:
     """Write `gen_room_data`'s arrays to a compressed .npz (no pickle)."""
-    out = Path(path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.with_name(out.name + ".tmp.npz")  # a killed run leaves no half-written file
-    np.savez_compressed(tmp, rgb=data["rgb"], depth=data["depth"], lab=data["lab"])
-    tmp.replace(out)
-    return out
+    return save_arrays(path, {k: data[k] for k in ("rgb", "depth", "lab")})
 
 
 def load_room_data(path: str | Path) -> dict[str, np.ndarray]:
-    with np.load(path, allow_pickle=False) as z:
-        return {k: z[k] for k in z.files}
+    return load_arrays(path)
 
 
 def room_loss(
