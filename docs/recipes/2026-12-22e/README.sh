@@ -32,3 +32,13 @@ $P $R/vln_room.py 120 1360 $D/vln_seek_1360.json > $D/vln_seek_1360.log &
 CONFUSERS=0.1 ROOM_NET=1 $P $R/vln_room.py 120 1360 $D/vln_room_confusers_1360.json > $D/vln_room_confusers_1360.log
 wait
 $P docs/recipes/2026-12-22/paired_logs.py $D/vln_seek_1360.log $D/vln_room_confusers_1360.log > $D/paired_confusers_1360.txt
+# a second fresh block for the confusion-aware veto (for evidence only: no default change this session)
+$P $R/vln_room.py 120 1480 $D/vln_seek_1480.json > $D/vln_seek_1480.log &
+CONFUSERS=0.1 ROOM_NET=1 $P $R/vln_room.py 120 1480 $D/vln_room_confusers_1480.json > $D/vln_room_confusers_1480.log
+wait
+$P docs/recipes/2026-12-22/paired_logs.py $D/vln_seek_1480.log $D/vln_room_confusers_1480.log > $D/paired_confusers_1480.txt
+cat $D/vln_seek_1360.log $D/vln_seek_1480.log > /tmp/b240.log
+cat $D/vln_room_confusers_1360.log $D/vln_room_confusers_1480.log > /tmp/c240.log
+$P docs/recipes/2026-12-22/paired_logs.py /tmp/b240.log /tmp/c240.log > $D/paired_confusers_pooled240.txt
+# the seek front-end's cost per frame, the recogniser's included
+$P benchmarks/models.py --only seek --json $D/seek_benchmark.json
