@@ -162,7 +162,8 @@ class ReasonerSettings(Section):
     # who says the answer the VLM streams: "vlm", its own decoding; "seek", the perception and
     # search front-end (`sparkd.models.seeker`: target detector, evidence on the own map,
     # frontier search), teacher-forced through the VLM, with the bridge trained on such answers
-    # (shipped `bridge_label` unless bridge_checkpoint is set); embedded backend only
+    # (shipped `bridge_label` / `bridge_meanpool_label` unless bridge_checkpoint /
+    # meanpool_checkpoint is set); embedded backend only
     front_end: Literal["vlm", "seek"] = "vlm"
     detector_checkpoint: Path | None = None  # seek: None = the shipped target detector
     # seek: refuse to stop at an object whose measured top does not fit the target's name

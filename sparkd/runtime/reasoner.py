@@ -12,7 +12,8 @@ needs no reasoner, which then idles.
 Front-end (`reasoner.front_end`): "vlm", the VLM decodes its own answer; "seek", the perception
 and search front-end (`sparkd.models.seeker.Seeker`, one per episode) steps on every observation
 (at most 10 Hz) and says each cycle's answer, which the VLM streams teacher-forced; its default
-bridge is the shipped `bridge_label` (trained on such answers). An instruction in which it finds
+bridges are the shipped `bridge_label` and, for `meanpool`, `bridge_meanpool_label` (both
+trained on such answers). An instruction in which it finds
 no target object is counted (`seek_no_target`) and that episode gets the VLM's own answers.
 
 Backends (`reasoner.backend`): the embedded VLM (shipped, or the checkpoint `model_path`), or a
@@ -91,6 +92,7 @@ class Reasoner:
         self.front_end = str(rcfg.get("front_end", "vlm"))
         self.detector: Any = None
         xattn_path = rcfg.get("bridge_checkpoint")
+        meanpool_path = rcfg.get("meanpool_checkpoint")
         if self.front_end == "seek":
             from sparkd.models.checkpoint import asset_dir
             from sparkd.models.detector import TargetDetector
@@ -111,6 +113,7 @@ class Reasoner:
                 path = rcfg.get("room_net_checkpoint")
                 self.room_net = RoomRecogniser.load(str(path) if path is not None else None)
             xattn_path = xattn_path or str(asset_dir("bridge_label"))
+            meanpool_path = meanpool_path or str(asset_dir("bridge_meanpool_label"))
         self.seeker: Any = None  # the episode's Seeker (front_end seek)
         self._seeker_episode = ""
         self.seek_no_target = 0  # episodes whose instruction names no target the seeker knows
@@ -119,7 +122,7 @@ class Reasoner:
         self.say_refused = 0  # front-end answers with a word outside the VLM's vocabulary
         self._bridge_paths = {
             "xattn": xattn_path,
-            "meanpool": rcfg.get("meanpool_checkpoint"),
+            "meanpool": meanpool_path,
         }
         self._bridges: dict[str, Any] = {}
         layers = len(self.vlm.stream_layers)
