@@ -15,7 +15,9 @@ from sparkd.models.vlm import VlmReasoner
 from sparkd.sim.episodes import make_episodes
 from sparkd.sim.world import World
 
-ANSWER = "head {} . target red couch not visible . no person near . goal far . the next action is {}"
+ANSWER = (
+    "head {} . target red couch not visible . no person near . goal far . the next action is {}"
+)
 
 
 @pytest.fixture(scope="module")
