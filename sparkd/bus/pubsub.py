@@ -60,6 +60,13 @@ class Publisher:
             )
 
     @property
+    def matched(self) -> bool:
+        """Whether a subscriber's declaration for this key has reached the session (zenoh's
+        matching status), so what is put now is routed to it."""
+        status: Any = self._pub.matching_status  # a MatchingStatus (zenoh's stubs say bool)
+        return bool(getattr(status, "matching", status))
+
+    @property
     def seq(self) -> int:
         """Sequence number of the last message put (0 before the first)."""
         return self._seq

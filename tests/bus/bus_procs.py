@@ -23,6 +23,19 @@ def free_port() -> int:
         return int(s.getsockname()[1])
 
 
+def wait_matched(publisher: Any, timeout: float = 10.0) -> None:
+    """Until a subscriber's declaration has reached `publisher` (a sparkd `Publisher` or a
+    zenoh one): a fixed sleep lost the first messages on a loaded host."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if getattr(publisher, "matched", None) or getattr(
+            getattr(publisher, "matching_status", None), "matching", False
+        ):
+            return
+        time.sleep(0.02)
+    raise AssertionError(f"no subscriber matched within {timeout} s")
+
+
 def slot_value(cycle: int) -> np.ndarray:
     """The payload the stress writer writes for ``cycle``: a torn mix of two cycles is detectable."""
     base = np.arange(SLOT_SHAPE[0] * SLOT_SHAPE[1], dtype=np.float64).reshape(SLOT_SHAPE)

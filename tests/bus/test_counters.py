@@ -8,6 +8,7 @@ import time
 
 import numpy as np
 import zenoh
+from bus_procs import wait_matched
 
 from sparkd.bus import BusCounters, Publisher, Subscriber
 from sparkd.wire import BridgeSlots, KeySpace, VlmToken, encode
@@ -63,7 +64,7 @@ def test_zenoh_gaps_and_bad_payloads_are_counted(
     seen: list[int] = []
     sub = Subscriber(connector, key, callback=lambda m: seen.append(m.seq), counters=counters, msg_type=BridgeSlots)  # fmt: skip
     raw = listener.declare_publisher(key, congestion_control=zenoh.CongestionControl.BLOCK)
-    time.sleep(0.3)  # subscription propagates to the listener side
+    wait_matched(raw)  # the subscription has reached the listener side
     for s in (1, 2, 5):
         raw.put(encode(_slots(s)))
     raw.put(b"\x93not msgpack of a message")
@@ -93,7 +94,7 @@ def test_publisher_owns_seq_and_latest_subscriber(
     # lossless QoS: a real-time publisher may drop on congestion (by design, when the machine
     # is loaded), and this test is about sequence numbers and the latest value, not QoS
     pub = Publisher(listener, key, counters=counters, realtime=False)
-    time.sleep(0.3)
+    wait_matched(pub)
     sent = [pub.put(dataclasses.replace(_slots(0), k=i)) for i in range(20)]
     assert [m.seq for m in sent] == list(range(1, 21))
     assert _wait(lambda: counters.get(key).received == 20)

@@ -83,7 +83,7 @@ def test_slot_feeder_writes_zenoh_slots_into_a_local_buffer(
     feeder = ZenohSlotFeeder(remote, key, f"sparkd-test-{uuid.uuid4().hex[:8]}", (4, 8))
     reader = SlotBuffer.attach(feeder.buffer.name)
     pub = Publisher(listener, key)
-    time.sleep(0.3)
+    bus_procs.wait_matched(pub)
     for k in range(1, 4):
         slots = np.full((4, 8), float(k), np.float32)
         pub.put(BridgeSlots(stamp=1.0 * k, available=1.5 * k, cycle=3, k=k, slots=slots, obs_stamp=0.5, final=False))  # fmt: skip
