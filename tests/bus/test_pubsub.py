@@ -82,20 +82,24 @@ def test_slot_feeder_writes_zenoh_slots_into_a_local_buffer(
     remote = open_session(BusSettings(connect=[endpoint]))
     feeder = ZenohSlotFeeder(remote, key, f"sparkd-test-{uuid.uuid4().hex[:8]}", (4, 8))
     reader = SlotBuffer.attach(feeder.buffer.name)
-    pub = Publisher(listener, key)
-    bus_procs.wait_matched(pub)
-    for k in range(1, 4):
-        slots = np.full((4, 8), float(k), np.float32)
-        pub.put(BridgeSlots(stamp=1.0 * k, available=1.5 * k, cycle=3, k=k, slots=slots, obs_stamp=0.5, final=False))  # fmt: skip
-    pub.put(BridgeSlots(stamp=9.0, available=9.0, cycle=3, k=9, slots=np.zeros((2, 8), np.float32), obs_stamp=0.5, final=True))  # fmt: skip
-    deadline = time.monotonic() + 5
-    while feeder.counters.get(key).bad == 0 and time.monotonic() < deadline:
-        time.sleep(0.02)
-    got = reader.read(4.0)
-    assert got is not None and (got.cycle, got.k, got.stamp, got.available) == (3, 3, 3.0, 4.5)
-    assert np.all(got.value == 3.0) and got.age == pytest.approx(1.0)
-    assert feeder.counters.get(key).bad == 1  # the (2, 8) message did not fit and was counted
-    reader.close()
-    feeder.close()
-    pub.close()
-    remote.close()
+    # lossless QoS: a real-time publisher may drop on congestion (by design; it lost the last,
+    # malformed message on a loaded host), and this test is about what the feeder does
+    pub = Publisher(listener, key, realtime=False)
+    try:
+        bus_procs.wait_matched(pub)
+        for k in range(1, 4):
+            slots = np.full((4, 8), float(k), np.float32)
+            pub.put(BridgeSlots(stamp=1.0 * k, available=1.5 * k, cycle=3, k=k, slots=slots, obs_stamp=0.5, final=False))  # fmt: skip
+        pub.put(BridgeSlots(stamp=9.0, available=9.0, cycle=3, k=9, slots=np.zeros((2, 8), np.float32), obs_stamp=0.5, final=True))  # fmt: skip
+        deadline = time.monotonic() + 10
+        while feeder.counters.get(key).bad == 0 and time.monotonic() < deadline:
+            time.sleep(0.02)
+        got = reader.read(4.0)
+        assert got is not None and (got.cycle, got.k, got.stamp, got.available) == (3, 3, 3.0, 4.5)
+        assert np.all(got.value == 3.0) and got.age == pytest.approx(1.0)
+        assert feeder.counters.get(key).bad == 1  # the (2, 8) message did not fit and was counted
+    finally:  # a failure must not leave the shared memory to another test's garbage collection
+        reader.close()
+        feeder.close()
+        pub.close()
+        remote.close()
