@@ -25,7 +25,7 @@ def free_port() -> int:
 
 def wait_matched(publisher: Any, timeout: float = 10.0) -> None:
     """Until a subscriber's declaration has reached `publisher` (a sparkd `Publisher` or a
-    zenoh one): a fixed sleep lost the first messages on a loaded host."""
+    zenoh one), instead of sleeping a fixed time and hoping it has on a loaded host."""
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         if getattr(publisher, "matched", None) or getattr(
