@@ -64,6 +64,9 @@ class PlannerConfig:
     point_pace: float = 1.0
     # the same for slot (VLN) goals
     slot_pace: float = 1.0
+    # the critic scores the candidates as they will be executed, retimed by the goal's pace
+    # (False: as the flow made them, at pace 1, and only τ* is retimed after the choice)
+    score_paced: bool = False
     # the vector field's own width (None = d): a narrower field cross-attends to the same
     # d-wide context c_t (observation tokens, slots) through its key/value projections, so the
     # encoder, the goal tokens and the bridge are shared with a d-wide planner (see `distill`)
@@ -229,18 +232,22 @@ class FlowPlannerNet(nn.Module):
         return tau * self.scale
 
 
-def retime(traj: np.ndarray, pace: float, waypoint_dt: float = 1.0) -> np.ndarray:
-    """(H, 3) robot-frame waypoints at times 1..H (× waypoint_dt) -> the same path at `pace` ×
+def retime(traj: np.ndarray, pace: float) -> np.ndarray:
+    """(..., H, 3) robot-frame waypoints at times 1..H (any unit) -> the same path at `pace` ×
     its speed: waypoint j is the trajectory's point at pace · j (linear interpolation from the
-    robot's pose at time 0, yaw unwrapped), and its end once pace · j passes the horizon."""
+    robot's pose at time 0, yaw unwrapped), and its end once pace · j passes the horizon. Leading
+    axes are a batch (e.g. all N_c candidates at once)."""
     if pace <= 0:
         raise ValueError(f"pace must be > 0, got {pace}")
-    h = traj.shape[0]
-    knots = np.arange(h + 1, dtype=np.float64) * waypoint_dt
-    pts = np.vstack([np.zeros((1, 3)), np.asarray(traj, np.float64)])  # (H+1, 3)
-    t = np.minimum(pace * knots[1:], knots[-1])
-    cols = (pts[:, 0], pts[:, 1], np.unwrap(pts[:, 2]))
-    return np.stack([np.interp(t, knots, c) for c in cols], axis=1).astype(np.float32)
+    traj = np.asarray(traj, np.float64)
+    h = traj.shape[-2]
+    pts = np.concatenate([np.zeros((*traj.shape[:-2], 1, 3)), traj], axis=-2)  # (..., H+1, 3)
+    pts[..., 2] = np.unwrap(pts[..., 2], axis=-1)
+    t = np.minimum(pace * np.arange(1, h + 1, dtype=np.float64), float(h))  # in waypoint units
+    i = np.minimum(np.floor(t).astype(np.int64), h - 1)  # the knot before t (t = H: the last span)
+    f = (t - i)[:, None]  # (H, 1) the share of the way to the next knot
+    out = pts[..., i, :] * (1.0 - f) + pts[..., i + 1, :] * f
+    return out.astype(np.float32)
 
 
 def with_motion(net: FlowPlannerNet) -> FlowPlannerNet:
@@ -281,6 +288,7 @@ class FlowPlanner:
         self.keep_fraction = net.cfg.keep_fraction
         self.point_pace = net.cfg.point_pace  # PointNav τ* speed-up, see `retime`
         self.slot_pace = net.cfg.slot_pace  # the same for slot (VLN) goals
+        self.score_paced = net.cfg.score_paced  # the critic judges the retimed candidates
         for name in ("point_pace", "slot_pace"):
             if not getattr(self, name) > 0:
                 raise ValueError(f"{name} must be > 0, got {getattr(self, name)}")
@@ -382,9 +390,19 @@ class FlowPlanner:
         gen = torch.Generator().manual_seed(int(seed))
         scale = self.noise_scale if noise_scale is None else noise_scale
         cands = self.net.sample(ctx_kv, n_candidates, steps, gen, scale)  # (Nc, H, 3)
+        pace = (
+            self.point_pace
+            if isinstance(goal, PointGoal)
+            else self.slot_pace
+            if isinstance(goal, SlotGoal)
+            else 1.0
+        )
         if self.critic is not None:
             motion = self.critic.motion_tensor(prev_depth, ego)
-            scores = self.critic.score_tensor(rgbd, cands, motion)  # (Nc,)
+            judged = cands
+            if self.score_paced and pace != 1.0:  # what will be executed, not the flow's timing
+                judged = torch.from_numpy(retime(cands.numpy(), pace))
+            scores = self.critic.score_tensor(rgbd, judged, motion)  # (Nc,)
         else:
             scores = torch.zeros(n_candidates)
         if select == "critic" and self.critic_rule == "filter":
@@ -399,13 +417,6 @@ class FlowPlanner:
             raise ValueError(f"select must be 'critic' or 'random', got {select!r}")
         c = cands.numpy().astype(np.float32)
         traj = c[index].copy()
-        pace = (
-            self.point_pace
-            if isinstance(goal, PointGoal)
-            else self.slot_pace
-            if isinstance(goal, SlotGoal)
-            else 1.0
-        )
         if pace != 1.0:
             traj = retime(traj, pace)
         return PlanResult(traj, c, scores.numpy().astype(np.float32), index)

@@ -131,7 +131,7 @@ def run_pointnav(
                 if watch is not None and egomap is not None:
                     watch.update(egomap, world.pose[:2], world.time)
                     pace = planner.point_pace
-                    cands = np.stack([retime(c, pace) for c in res.candidates])
+                    cands = retime(res.candidates, pace)
                     pick = watch.choose(traj, cands, res.scores, world.pose, world.time, g, egomap)
                     if pick is not None:
                         traj = pick

@@ -87,3 +87,36 @@ def test_slot_pace_retimes_slot_goals_only() -> None:
     assert np.array_equal(none.traj, none.candidates[none.index])
     with pytest.raises(ValueError, match="slot_pace"):
         FlowPlanner(FlowPlannerNet(dataclasses.replace(TINY, slot_pace=-1.0)))
+
+
+def test_retime_of_a_batch_is_each_trajectory_retimed() -> None:
+    batch = np.stack([curve(), -curve(), 0.5 * curve()])
+    out = retime(batch, 1.3)
+    assert out.shape == batch.shape
+    for k in range(len(batch)):
+        np.testing.assert_array_equal(out[k], retime(batch[k], 1.3))
+
+
+def test_score_paced_makes_the_critic_judge_the_retimed_candidates() -> None:
+    torch.manual_seed(0)
+    net = FlowPlannerNet(dataclasses.replace(TINY, point_pace=1.5))
+    planner = FlowPlanner(net, SafetyCritic(SafetyCriticNet(TINY_CRITIC)))
+    rgb, depth = obs()
+    goal = PointGoal(np.array([3.0, 1.0]))
+    assert planner.critic is not None
+    flow_timed = planner.plan(rgb, depth, goal, n_candidates=6, seed=2)
+    np.testing.assert_allclose(
+        flow_timed.scores, planner.critic.score(rgb, depth, flow_timed.candidates), atol=1e-5
+    )
+    planner.score_paced = True
+    paced = planner.plan(rgb, depth, goal, n_candidates=6, seed=2)
+    np.testing.assert_array_equal(paced.candidates, flow_timed.candidates)  # the same flow draws
+    as_executed = planner.critic.score(rgb, depth, retime(paced.candidates, 1.5))
+    np.testing.assert_allclose(paced.scores, as_executed, atol=1e-5)
+    assert not np.allclose(paced.scores, flow_timed.scores)
+    np.testing.assert_allclose(paced.traj, retime(paced.candidates[paced.index], 1.5), atol=1e-6)
+    slots = SlotGoal(np.zeros((TINY.n_slots, TINY.d), np.float32))
+    lang = planner.plan(rgb, depth, slots, n_candidates=6, seed=2)  # slot pace 1: nothing retimed
+    np.testing.assert_allclose(
+        lang.scores, planner.critic.score(rgb, depth, lang.candidates), atol=1e-5
+    )

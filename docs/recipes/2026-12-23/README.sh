@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Session of 2026-12-23 16:10 UTC: the critic judges the candidates as they will be executed.
+#
+# Since 2026-12-18 a PointNav τ* is executed 1.3× faster along its own path (`point_pace`,
+# `retime`), but the critic scored the candidates at the flow's own timing (pace 1): a candidate
+# that passes behind a walker at 1.0× may meet it at 1.3×. `PlannerConfig.score_paced` makes the
+# critic score the retimed candidates instead. Nothing is trained.
+#
+# Rule, written before either arm was read: on fresh val PointNav 7340..7459 (120 paired
+# episodes, the shipped s1 stack), `score_paced` becomes the default only if ΔSR ≥ 0, ΔCol ≤ 0 and
+# the 95 % paired CI of ΔSR or of ΔCol excludes 0 (in the better direction). Only then one test
+# shot on 200000..200199, both arms at this commit, reported whatever it says.
+set -euo pipefail
+py=.venv/bin/python
+# val, the two arms (run side by side, ~17 min on the 2 cores)
+$py docs/recipes/2026-12-23/pn_paced.py 120 7340 runs/paced/val_7340_paced0.json val paced=0
+$py docs/recipes/2026-12-23/pn_paced.py 120 7340 runs/paced/val_7340_paced1.json val paced=1
+# paired CIs
+$py docs/recipes/2026-12-14/paired_test.py base=runs/paced/val_7340_paced0.json \
+  paced=runs/paced/val_7340_paced1.json --pairs paced-base
