@@ -18,3 +18,12 @@ $py docs/recipes/2026-12-23/pn_paced.py 120 7340 runs/paced/val_7340_paced1.json
 # paired CIs
 $py docs/recipes/2026-12-14/paired_test.py base=runs/paced/val_7340_paced0.json \
   paced=runs/paced/val_7340_paced1.json --pairs paced-base
+# 16:39 UTC, the first block read: ΔSR +3.3 [−2.5, +9.2], ΔCol −1.7 [−6.7, +2.5] (120 paired):
+# the rule is not met (neither CI excludes 0). Written before the second block is run: one more
+# fresh block, val 7460..7579, the same two arms; the same rule applied to the 240 pooled paired
+# episodes decides. No further block after that, whatever it says.
+$py docs/recipes/2026-12-23/pn_paced.py 120 7460 runs/paced/val_7460_paced0.json val paced=0
+$py docs/recipes/2026-12-23/pn_paced.py 120 7460 runs/paced/val_7460_paced1.json val paced=1
+$py docs/recipes/2026-12-14/paired_test.py \
+  base=runs/paced/val_7340_paced0.json,runs/paced/val_7460_paced0.json \
+  paced=runs/paced/val_7340_paced1.json,runs/paced/val_7460_paced1.json --pairs paced-base
