@@ -60,6 +60,12 @@ class EgoMapConfig:
     # goal-distance features it was trained on stay true, or the waypoint itself (False)
     stretch: bool = True
     replan_every: int = 5  # route recomputed every this many updates (and when blocked)
+    # a straight-wall prior (0 = off): a kept-layer run at least `wall_prior_min_m` long along a
+    # map axis is taken to go on for this many metres into never-observed cells either way, and
+    # the route avoids those cells when it can (else it is searched without them), so unseen
+    # stretches of a seen wall no longer read as openings
+    wall_prior_m: float = 0.0
+    wall_prior_min_m: float = 1.0
 
 
 class EgoMap:
@@ -225,10 +231,31 @@ class EgoMap:
                 clear[win] |= ~occ[win]
         return clear
 
+    @property
+    def wall_extension(self) -> np.ndarray:
+        """bool (H, W): never-observed cells on the continuation of a long straight kept run
+        (the `wall_prior_m` prior); all False when the prior is off."""
+        c = self.cfg
+        out = np.zeros(self._kept.shape, bool)
+        if c.wall_prior_m <= 0:
+            return out
+        kept = self.kept
+        unknown = (self._kept == 0) & (self._fading == 0)
+        n_min = max(2, round(c.wall_prior_min_m / c.resolution))
+        n_ext = max(1, round(c.wall_prior_m / c.resolution))
+        for shape in ((1, n_min), (n_min, 1)):  # runs along x, then along y
+            runs = ndimage.binary_opening(kept, structure=np.ones(shape, bool))
+            if runs.any():
+                grow = (1, 2 * n_ext + 1) if shape[0] == 1 else (2 * n_ext + 1, 1)
+                out |= ndimage.binary_dilation(runs, structure=np.ones(grow, bool))
+        return out & unknown
+
     def route(self, pose_xy: np.ndarray) -> np.ndarray | None:
         """(P, 2) shortest route from pose_xy to the goal through the map, or None."""
         c = self.cfg
         tries = [(self.occupancy, c.inflate_m)]
+        if c.wall_prior_m > 0:
+            tries.insert(0, (self.occupancy | self.wall_extension, c.inflate_m))
         if c.people_fallback:
             tries.append((self.kept, c.inflate_m))
         if c.fallback_inflate_m is not None:

@@ -27,3 +27,25 @@ $py docs/recipes/2026-12-23/pn_paced.py 120 7460 runs/paced/val_7460_paced1.json
 $py docs/recipes/2026-12-14/paired_test.py \
   base=runs/paced/val_7340_paced0.json,runs/paced/val_7460_paced0.json \
   paced=runs/paced/val_7340_paced1.json,runs/paced/val_7460_paced1.json --pairs paced-base
+# 16:49 UTC, both blocks read: pooled ΔSR +0.4 [−4.6, +5.0], ΔCol −0.4 [−4.6, +3.8] (240 paired):
+# the rule is not met; score_paced stays off (opt-in). No test shot.
+
+# A privileged bound: the own map starts with the scene's true walls and furniture (pn_fullmap.py),
+# the same 240 val episodes; paired with the base arms above.
+$py docs/recipes/2026-12-23/pn_fullmap.py 120 7340 runs/paced/val_7340_fullmap.json
+$py docs/recipes/2026-12-23/pn_fullmap.py 120 7460 runs/paced/val_7460_fullmap.json
+$py docs/recipes/2026-12-14/paired_test.py \
+  base=runs/paced/val_7340_paced0.json,runs/paced/val_7460_paced0.json \
+  full=runs/paced/val_7340_fullmap.json,runs/paced/val_7460_fullmap.json --pairs full-base
+# 17:20 UTC read: +7.9 [+2.5, +13.8] SR (62.5 -> 70.4 %), timeouts 40 -> 18, contacts 50 -> 54.
+
+# A straight-wall prior on the own map (`EgoMapConfig.wall_prior_m = 2`, runs >= 1 m; both
+# values fixed before any run). Rule, written before the arm is read: on the same 240 val
+# episodes, against the base arms above, it becomes the default only if ΔSR >= 0, ΔCol <= 0 and
+# the 95 % paired CI of ΔSR or of ΔCol excludes 0 in the better direction; then one test shot on
+# 200000..200199 (both arms at that commit). Otherwise it stays off.
+$py docs/recipes/2026-12-23/pn_paced.py 120 7340 runs/paced/val_7340_wall2.json val wall=2
+$py docs/recipes/2026-12-23/pn_paced.py 120 7460 runs/paced/val_7460_wall2.json val wall=2
+$py docs/recipes/2026-12-14/paired_test.py \
+  base=runs/paced/val_7340_paced0.json,runs/paced/val_7460_paced0.json \
+  wall=runs/paced/val_7340_wall2.json,runs/paced/val_7460_wall2.json --pairs wall-base

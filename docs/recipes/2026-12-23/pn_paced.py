@@ -1,10 +1,11 @@
-"""python docs/recipes/2026-12-23/pn_paced.py N OFFSET OUT [SPLIT] [paced=1]
+"""python docs/recipes/2026-12-23/pn_paced.py N OFFSET OUT [SPLIT] [paced=1] [wall=M]
 
 The shipped `s1` (in-process `run_pointnav`: own-map route, stall recovery, critic veto + planner
 medoid, pace 1.3 as shipped, idealized) on N PointNav episodes from OFFSET. With paced=1 the critic
 scores the candidates retimed by the pace, as they will be executed
 (`PlannerConfig.score_paced`), instead of at the flow's own timing. SPLIT defaults to val; test
-only for the one-shot measurement after the choice. Writes OUT (per-episode rows + summary).
+only for the one-shot measurement after the choice. wall=M: the own map's straight-wall
+prior (`EgoMapConfig.wall_prior_m`, seen wall runs ≥ 1 m taken to go on M m into unseen cells). Writes OUT (per-episode rows + summary).
 """
 
 import json
@@ -27,11 +28,13 @@ opt = dict(a.split("=", 1) for a in rest)
 planner = FlowPlanner.load()
 if "paced" in opt:
     planner.score_paced = opt["paced"] == "1"
+route = EgoMapConfig(wall_prior_m=float(opt.get("wall", 0.0)))
+print(f"wall_prior_m={route.wall_prior_m}", flush=True)
 print(f"score_paced={planner.score_paced} point_pace={planner.point_pace}", flush=True)
 rows = []
 t0 = time.monotonic()
 for i, spec in enumerate(make_episodes("pointnav", split, n, seed_offset=off)):
-    r = run_pointnav(spec, planner, route=EgoMapConfig(), recovery=RecoveryConfig())
+    r = run_pointnav(spec, planner, route=route, recovery=RecoveryConfig())
     rows.append(r)
     print(episode_line(off + i, r), flush=True)
 meta = dict(split=split, offset=off, options=opt, eval_s=round(time.monotonic() - t0, 1))
