@@ -142,3 +142,49 @@ def test_a_person_in_the_only_door_is_routed_through_with_the_people_fallback() 
     assert path is not None
     crossing = path[np.argmin(np.abs(path[:, 0]))]
     assert abs(crossing[0]) < 0.15 and abs(crossing[1]) < 0.6  # through the door, past the person
+
+
+def _wall_across(cfg: EgoMapConfig, seen: np.ndarray) -> EgoMap:
+    """A map from (-2, 0) to (2, 0) with the wall x = 0 seen (kept) where `seen(y)` is True and
+    never observed elsewhere; cells off the wall observed free where x ≠ 0 near the start."""
+    egomap = EgoMap(cfg)
+    egomap.reset(np.array([-2.0, 0.0]), np.array([2.0, 0.0]))
+    cells = egomap.cell_centres(np.ones_like(egomap.occupancy))
+    on_wall = np.abs(cells[:, 0]) < 0.1
+    egomap._add(cells[on_wall & seen(cells[:, 1])], 3.0, egomap._kept)
+    return egomap
+
+
+def test_the_wall_prior_keeps_the_route_off_the_unseen_rest_of_a_seen_wall() -> None:
+    def seen(y: np.ndarray) -> np.ndarray:
+        return (y > 0.5) & (y < 5.0)  # 4.5 m of wall seen above y = 0.5, nothing below
+
+    start = np.array([-2.0, 0.0])
+    plain = _wall_across(EgoMapConfig(), seen).route(start)
+    assert plain is not None
+    y0 = plain[np.argmin(np.abs(plain[:, 0]))][1]
+    assert -0.2 < y0 < 0.5  # optimistic: straight through the unseen stretch below the wall
+    prior = _wall_across(EgoMapConfig(wall_prior_m=2.0), seen)
+    ext = prior.wall_extension
+    ys = prior.cell_centres(ext)[:, 1]
+    below, above = ys[ys < 2.5], ys[ys > 2.5]  # 2 m on from each seen end, unseen cells only
+    assert below.min() > -1.6 and below.max() < 0.6
+    assert above.min() > 4.9 and above.max() < 7.1
+    path = prior.route(start)
+    assert path is not None
+    y1 = path[np.argmin(np.abs(path[:, 0]))][1]
+    assert y1 < -1.4  # round the wall's continuation, past the prior's 2 m
+
+
+def test_the_wall_prior_gives_way_when_it_closes_the_only_gap() -> None:
+    def seen(y: np.ndarray) -> np.ndarray:
+        return np.abs(y) > 0.5  # the whole wall seen but a 1 m gap never observed
+
+    start = np.array([-2.0, 0.0])
+    prior = _wall_across(EgoMapConfig(wall_prior_m=2.0), seen)
+    assert prior.wall_extension.any()  # the prior closes the gap
+    path = prior.route(start)  # so the route is searched again without it
+    assert path is not None
+    assert abs(path[np.argmin(np.abs(path[:, 0]))][1]) < 0.5
+    off = _wall_across(EgoMapConfig(), seen)
+    assert not off.wall_extension.any()

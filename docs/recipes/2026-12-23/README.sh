@@ -37,7 +37,7 @@ $py docs/recipes/2026-12-23/pn_fullmap.py 120 7460 runs/paced/val_7460_fullmap.j
 $py docs/recipes/2026-12-14/paired_test.py \
   base=runs/paced/val_7340_paced0.json,runs/paced/val_7460_paced0.json \
   full=runs/paced/val_7340_fullmap.json,runs/paced/val_7460_fullmap.json --pairs full-base
-# 17:20 UTC read: +7.9 [+2.5, +13.8] SR (62.5 -> 70.4 %), timeouts 40 -> 18, contacts 50 -> 54.
+# 16:58 UTC read: +7.9 [+2.5, +13.8] SR (62.5 -> 70.4 %), timeouts 40 -> 18, contacts 50 -> 54.
 
 # A straight-wall prior on the own map (`EgoMapConfig.wall_prior_m = 2`, runs >= 1 m; both
 # values fixed before any run). Rule, written before the arm is read: on the same 240 val
@@ -49,3 +49,15 @@ $py docs/recipes/2026-12-23/pn_paced.py 120 7460 runs/paced/val_7460_wall2.json 
 $py docs/recipes/2026-12-14/paired_test.py \
   base=runs/paced/val_7340_paced0.json,runs/paced/val_7460_paced0.json \
   wall=runs/paced/val_7340_wall2.json,runs/paced/val_7460_wall2.json --pairs wall-base
+# 17:16 UTC read: ΔSR +3.3 [−2.1, +8.8], ΔCol −2.9 [−7.5, +1.7] (240 paired; timeouts 40 -> 39):
+# the rule is not met; the wall prior stays off (opt-in). No test shot.
+
+# A final-approach turn (pn_approach.py: within 1.5 m of the goal and > 45° off, turn in place
+# until within 15°; all three values fixed before any run), from a val trace (7479) of a robot
+# orbiting a goal abeam at ~1 m. Rule, written before the arm is read: the same as for the wall
+# prior, on the same 240 val episodes against the same base arms; then one test shot if it holds.
+$py docs/recipes/2026-12-23/pn_approach.py 120 7340 runs/paced/val_7340_approach.json
+$py docs/recipes/2026-12-23/pn_approach.py 120 7460 runs/paced/val_7460_approach.json
+$py docs/recipes/2026-12-14/paired_test.py \
+  base=runs/paced/val_7340_paced0.json,runs/paced/val_7460_paced0.json \
+  approach=runs/paced/val_7340_approach.json,runs/paced/val_7460_approach.json --pairs approach-base
