@@ -61,3 +61,8 @@ $py docs/recipes/2026-12-23/pn_approach.py 120 7460 runs/paced/val_7460_approach
 $py docs/recipes/2026-12-14/paired_test.py \
   base=runs/paced/val_7340_paced0.json,runs/paced/val_7460_paced0.json \
   approach=runs/paced/val_7340_approach.json,runs/paced/val_7460_approach.json --pairs approach-base
+# 17:32 UTC read: ΔSR +1.2 [−0.4, +3.3] (4 up, 1 down), ΔCol −0.4 [−1.2, +0.0] (240 paired): the
+# rule is not met; nothing shipped. One of the down flips (7342) is a goal 1.5 m away behind a
+# wall: the turn faced the wall again and again. pn_approach.py los=1 (only with a clear line to
+# the goal on the own map) is the fix; it was not run, since it was found on these episodes and
+# would have to be chosen on fresh val.
