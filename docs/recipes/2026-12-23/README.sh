@@ -66,3 +66,14 @@ $py docs/recipes/2026-12-14/paired_test.py \
 # wall: the turn faced the wall again and again. pn_approach.py los=1 (only with a clear line to
 # the goal on the own map) is the fix; it was not run, since it was found on these episodes and
 # would have to be chosen on fresh val.
+
+# 17:57 UTC, declared before the run: the final-approach turn with the line-of-sight condition
+# (los=1), on FRESH val 7580..7699 (120 paired, both arms new). Same rule. This session has no
+# time left for a test shot: whatever it says, nothing is shipped now; a later session takes it
+# from here (and needs a second fresh block or a test shot before shipping).
+$py docs/recipes/2026-12-23/pn_paced.py 120 7580 runs/paced/val_7580_base.json
+$py docs/recipes/2026-12-23/pn_approach.py 120 7580 runs/paced/val_7580_approach_los.json val los=1
+$py docs/recipes/2026-12-14/paired_test.py base=runs/paced/val_7580_base.json \
+  approach=runs/paced/val_7580_approach_los.json --pairs approach-base
+# 18:03 UTC read: identical outcomes in all 120 (ΔSR +0.0 [+0.0, +0.0]; 14 episodes had a turn,
+# none changed its end). The shipped s1 there: 58.3 %, Col 20.8. Not a lever; nothing shipped.
