@@ -77,3 +77,13 @@ $py docs/recipes/2026-12-14/paired_test.py base=runs/paced/val_7580_base.json \
   approach=runs/paced/val_7580_approach_los.json --pairs approach-base
 # 18:03 UTC read: identical outcomes in all 120 (ΔSR +0.0 [+0.0, +0.0]; 14 episodes had a turn,
 # none changed its end). The shipped s1 there: 58.3 %, Col 20.8. Not a lever; nothing shipped.
+
+# 18:22 UTC: more paired evidence on the fast planner for s1 (information for a later choice of
+# the default; nothing is shipped this session whatever it says): fresh val 7700..7819, both arms.
+$py docs/recipes/2026-12-23/pn_paced.py 120 7700 runs/paced/val_7700_default.json
+$py docs/recipes/2026-12-23/pn_paced.py 120 7700 runs/paced/val_7700_fast.json val variant=fast
+$py docs/recipes/2026-12-14/paired_test.py base=runs/paced/val_7700_default.json \
+  fast=runs/paced/val_7700_fast.json --pairs fast-base
+# 18:37 UTC read: default 66.7 % (Col 17.5), fast 71.7 % (Col 15.0): ΔSR +5.0 [−2.5, +12.5], ΔCol
+# −2.5 [−8.3, +2.5]. With the earlier paired runs (val 2026-12-18 −0.8 [−8.3, +7.5], test −3.0
+# [−13, +7]) the fast planner is within noise of the default on PointNav. Nothing shipped.

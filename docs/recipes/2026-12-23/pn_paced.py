@@ -1,11 +1,12 @@
-"""python docs/recipes/2026-12-23/pn_paced.py N OFFSET OUT [SPLIT] [paced=1] [wall=M]
+"""python docs/recipes/2026-12-23/pn_paced.py N OFFSET OUT [SPLIT] [paced=1] [wall=M] [variant=fast]
 
 The shipped `s1` (in-process `run_pointnav`: own-map route, stall recovery, critic veto + planner
 medoid, pace 1.3 as shipped, idealized) on N PointNav episodes from OFFSET. With paced=1 the critic
 scores the candidates retimed by the pace, as they will be executed
 (`PlannerConfig.score_paced`), instead of at the flow's own timing. SPLIT defaults to val; test
 only for the one-shot measurement after the choice. wall=M: the own map's straight-wall
-prior (`EgoMapConfig.wall_prior_m`, seen wall runs ≥ 1 m taken to go on M m into unseen cells). Writes OUT (per-episode rows + summary).
+prior (`EgoMapConfig.wall_prior_m`, seen wall runs ≥ 1 m taken to go on M m into unseen cells).
+variant=fast: the shipped fast planner (`planner.variant: fast`) in place of the default one. Writes OUT (per-episode rows + summary).
 """
 
 import json
@@ -25,7 +26,7 @@ n, off, out = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
 rest = sys.argv[4:]
 split = rest.pop(0) if rest and "=" not in rest[0] else "val"
 opt = dict(a.split("=", 1) for a in rest)
-planner = FlowPlanner.load()
+planner = FlowPlanner.load(variant=opt.get("variant", "default"))
 if "paced" in opt:
     planner.score_paced = opt["paced"] == "1"
 route = EgoMapConfig(wall_prior_m=float(opt.get("wall", 0.0)))
