@@ -23,10 +23,15 @@ def main() -> int:
     p.add_argument("--latency", default="profile:vila8b_rtx4090")
     p.add_argument("--seed-offset", type=int, default=0)
     p.add_argument("--json", type=Path, help="write the results here")
+    p.add_argument(
+        "--no-compute-ahead",
+        action="store_true",
+        help="the planner finishes each plan before acking its tick (planner.compute_ahead off)",
+    )
     args = p.parse_args()
     logging.basicConfig(level=logging.WARNING)
 
-    from sparkd.bench.learned import BenchWorker
+    from sparkd.bench.learned import BenchWorker, WorkerSettings
     from sparkd.bench.runner import BenchSettings, get_method
     from sparkd.sim.episodes import make_episode
     from sparkd.sim.scenes import make_scene
@@ -34,7 +39,7 @@ def main() -> int:
     settings = BenchSettings(task="vln", latency=args.latency)
     t0 = time.perf_counter()
     rows = []
-    with BenchWorker() as worker:
+    with BenchWorker(WorkerSettings(compute_ahead=not args.no_compute_ahead)) as worker:
         startup = time.perf_counter() - t0
         lo, _ = settings.sim.split_range("test")
         for i in range(args.episodes):
@@ -53,6 +58,7 @@ def main() -> int:
     wall = sum(r["wall_s"] for r in rows)
     out = {
         "latency": args.latency,
+        "compute_ahead": not args.no_compute_ahead,
         "startup_s": startup,
         "sim_s": sim,
         "wall_s": wall,

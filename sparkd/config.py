@@ -134,6 +134,11 @@ class PlannerSettings(Section):
     # the shipped planner to run: "default", or "fast" (a vector field of width 64 distilled
     # from it, `sparkd train distill`); `checkpoint` (a folder) takes precedence
     variant: Literal["default", "fast"] = "default"
+    # benchmark workers set this (`sparkd.bench.learned`): under the sim clock, compute a plan
+    # while the driver steps its world and release it before the next tick's ack; exact only
+    # for a driver that reads plans after each tick and acts on them from the next tick on
+    # (never with the daemon's simulator, where it is ignored)
+    compute_ahead: bool = False
     checkpoint: Path | None = None  # a planner checkpoint folder; None = the shipped `variant`
     critic_checkpoint: Path | None = None  # a safety critic checkpoint folder; None = shipped
 

@@ -79,6 +79,9 @@ class WorkerSettings:
     ack_timeout_s: float = 30.0
     gap_s: float = 4.0  # drain between episodes: > max_slot_age_s + one reasoner cycle
     threads: int = 1  # torch threads per component (more only contend on a shared CPU)
+    # the planner computes a plan while this driver steps its world (`planner.compute_ahead`):
+    # exact here, since `run` reads plans after each tick and acts on them from the next one
+    compute_ahead: bool = True
     overrides: dict[str, Any] = field(default_factory=dict)  # dotted config keys
 
 
@@ -139,6 +142,7 @@ class BenchWorker:
             "zenoh.listen": [endpoint],
             "zenoh.connect": [],
             "robot.id": robot,
+            "planner.compute_ahead": self.settings.compute_ahead,
             **self.settings.overrides,
         }
         cfg = resolve_config(overrides=over).model_dump(mode="json")

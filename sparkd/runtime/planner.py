@@ -24,6 +24,7 @@ import logging
 import math
 import zlib
 from collections import deque
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass, fields
 from typing import Any
 
@@ -158,6 +159,12 @@ class PlannerOptions:
     slot_turn: bool = False
     intent_checkpoint: str | None = None  # None = the shipped intent_label
     variant: str = "default"  # the shipped planner: "default" or "fast"
+    # Benchmark workers only: under the sim clock, ack a planning tick at once and compute its
+    # plan on a thread while the driver steps its world, releasing it before the next tick's
+    # ack. Exact for a driver that acts on a plan from the tick after the one it was made in
+    # and reads plans after each tick (`BenchWorker`); never with an observation peer (the
+    # daemon's simulator reads a tick's plans before the next ack), where it stays off.
+    compute_ahead: bool = False
     checkpoint: str | None = None  # planner checkpoint folder (None = the shipped `variant`)
     critic_checkpoint: str | None = None
 
@@ -165,6 +172,16 @@ class PlannerOptions:
     def from_config(cls, cfg: dict[str, Any]) -> PlannerOptions:
         section = dict(cfg.get("planner", {}))
         return cls(**{f.name: section[f.name] for f in fields(cls) if f.name in section})
+
+
+class _Shutdown:
+    """Closes the compute-ahead thread with the component."""
+
+    def __init__(self, pool: ThreadPoolExecutor) -> None:
+        self._pool = pool
+
+    def close(self) -> None:
+        self._pool.shutdown(wait=True, cancel_futures=True)
 
 
 def _robot_frame(pose: np.ndarray, goal_xy: tuple[float, float]) -> np.ndarray:
@@ -206,7 +223,7 @@ def main(comp: Component) -> None:
         else None
     )
     slot_turn_errors = [0]  # slots the probe could not read (counted, logged)
-    map_episode: str | None = None
+    map_episode: str | None = None  # the episode the own map belongs to
     comp.extra_values = lambda: {
         "models_loaded": 1.0,
         "planner_vf_width": float(planner.cfg.vf_width or planner.cfg.d),  # which planner runs
@@ -234,12 +251,103 @@ def main(comp: Component) -> None:
     phase_episode: str | None = None
     episode_start = -math.inf  # stamp of the episode's first observation
     history = MotionHistory()  # the motion-aware critic's previous frame (per episode)
+    # compute-ahead (benchmark workers): a plan is computed on this thread while the driver
+    # steps its world, and released before the next tick's ack (see PlannerOptions)
+    ahead = ThreadPoolExecutor(1, "plan-ahead") if opts.compute_ahead and comp.sim else None
+    if ahead is not None:
+        comp.closing(_Shutdown(ahead))
+    inflight: Future[PlanTraj | None] | None = None
+
+    def release(msg: PlanTraj, now: float, early: float) -> None:
+        if comp.sim is not None and msg.available > now + early + 1e-9:
+            pending.append(msg)
+        else:
+            pub.put(msg)
+
+    def make_plan(
+        now: float, obs: Any, ctl: Any, lat: LatencyModel, got: Any, seed: int
+    ) -> PlanTraj | None:
+        """One plan on inputs read at tick `now` (everything it touches is the planner's own)."""
+        nonlocal map_episode
+        goal: Any = None
+        rescue: np.ndarray | None = None
+        fallback = False
+        slot_cycle, slot_k, slot_age = -1, -1, 0.0
+        if ctl.method in POINT_METHODS and ctl.goal is not None:
+            target = np.asarray(ctl.goal, np.float64)
+            if use_route and ctl.method != "s1_direct":
+                pose = np.asarray(obs.pose, np.float64)
+                if map_episode != ctl.episode_id:
+                    map_episode = ctl.episode_id
+                    egomap.reset(pose[:2], target)
+                    stall.reset()
+                    shim.reset()
+                egomap.update(np.asarray(obs.depth, np.float32), pose, float(obs.stamp))
+                target = egomap.waypoint(pose)
+                if use_recovery:
+                    rescue = stall.step(float(obs.stamp), pose, egomap)
+                if use_turn and rescue is None:
+                    rescue = shim.step(pose, target)
+            goal = PointGoal(_robot_frame(obs.pose, (float(target[0]), float(target[1]))))
+        elif got is not None and now - got[3] <= max_age:
+            value, slot_cycle, slot_k, stamp = got
+            slot_age = max(0.0, now - stamp)
+            goal = SlotGoal(value)
+            if slot_shim is not None:
+                try:
+                    rescue = slot_shim.step(np.asarray(value, np.float32))
+                except ValueError as e:  # slots of another shape than the probe's
+                    slot_turn_errors[0] += 1
+                    log.error("slot turn: %s", e)
+        else:
+            fallback = True  # no (fresh) guidance: no-goal mode, flagged
+            if got is not None:
+                slot_age = max(0.0, now - got[3])
+        depth = np.asarray(obs.depth, dtype=np.float32)
+        prev_depth, ego = history.previous(float(obs.stamp), np.asarray(obs.pose))
+        history.push(float(obs.stamp), depth, np.asarray(obs.pose))
+        t0 = wall.now()
+        try:
+            res = planner.plan(
+                np.asarray(obs.rgb),
+                depth,
+                goal,
+                n_candidates=n_cand,
+                steps=steps,
+                seed=seed,
+                select="random" if ctl.method == "s1_random" else "critic",
+                prev_depth=prev_depth,
+                ego=ego,
+            )
+        except ValueError as e:  # e.g. slots of another shape than this planner's
+            log.error("plan failed: %s", e)
+            return None
+        measured = wall.now() - t0
+        available = now + (measured if comp.sim is None else lat.cost("plan", measured))
+        return PlanTraj(
+            stamp=now,
+            available=available,
+            traj=np.asarray(res.traj if rescue is None else rescue, np.float32),
+            candidates=np.asarray(res.candidates, np.float32),
+            scores=np.asarray(res.scores, np.float32),
+            slot_cycle=slot_cycle,
+            slot_k=slot_k,
+            slot_age=slot_age,
+            obs_stamp=float(obs.stamp),
+            compute_s=measured,
+            fallback=fallback,
+        )
+
     for now in comp.ticks(period):
         # The daemon's simulator is a lockstep peer: a plan goes out a tick before it is due
         # (the simulator uses it once its clock passed `available`, after this tick's ack), so
         # it is there in time whatever the load. A driver reading plans after each tick gets
         # them in the tick they are due.
         early = comp.args.dt if control.latest.obs_peer else 0.0
+        if inflight is not None:  # the plan of the previous tick, before any state changes
+            done, inflight = inflight.result(), None
+            if done is not None:
+                release(done, now, early)
         while pending and pending[0].available <= now + early + 1e-9:
             pub.put(pending.popleft())
         obs = obs_feed.latest(now)
@@ -266,42 +374,9 @@ def main(comp: Component) -> None:
             except ValueError:
                 log.error("bad latency spec %r; using zero", ctl.latency)
                 latency, latency_spec = LatencyModel.from_spec("zero"), ctl.latency
-        goal: Any = None
-        rescue: np.ndarray | None = None
-        fallback = False
-        slot_cycle, slot_k, slot_age = -1, -1, 0.0
-        if ctl.method in POINT_METHODS and ctl.goal is not None:
-            target = np.asarray(ctl.goal, np.float64)
-            if use_route and ctl.method != "s1_direct":
-                pose = np.asarray(obs.pose, np.float64)
-                if map_episode != ctl.episode_id:
-                    map_episode = ctl.episode_id
-                    egomap.reset(pose[:2], target)
-                    stall.reset()
-                    shim.reset()
-                egomap.update(np.asarray(obs.depth, np.float32), pose, float(obs.stamp))
-                target = egomap.waypoint(pose)
-                if use_recovery:
-                    rescue = stall.step(float(obs.stamp), pose, egomap)
-                if use_turn and rescue is None:
-                    rescue = shim.step(pose, target)
-            goal = PointGoal(_robot_frame(obs.pose, (float(target[0]), float(target[1]))))
-        else:
-            got = slots.read(now, since=episode_start)
-            if got is not None and now - got[3] <= max_age:
-                value, slot_cycle, slot_k, stamp = got
-                slot_age = max(0.0, now - stamp)
-                goal = SlotGoal(value)
-                if slot_shim is not None:
-                    try:
-                        rescue = slot_shim.step(np.asarray(value, np.float32))
-                    except ValueError as e:  # slots of another shape than the probe's
-                        slot_turn_errors[0] += 1
-                        log.error("slot turn: %s", e)
-            else:
-                fallback = True  # no (fresh) guidance: no-goal mode, flagged
-                if got is not None:
-                    slot_age = max(0.0, now - got[3])
+        got = None
+        if not (ctl.method in POINT_METHODS and ctl.goal is not None):
+            got = slots.read(now, since=episode_start)  # at this tick, whoever computes
         if ctl.episode_id != seed_episode:
             # Noise seeds restart per episode, so an episode's plans do not depend on what this
             # process planned before (benchmark workers reuse one planner for many episodes).
@@ -312,45 +387,13 @@ def main(comp: Component) -> None:
                 if ctl.seed is not None
                 else zlib.crc32(ctl.episode_id.split("#")[0].encode()) & 0x7FFFFFFF
             )
-        depth = np.asarray(obs.depth, dtype=np.float32)
-        prev_depth, ego = history.previous(float(obs.stamp), np.asarray(obs.pose))
-        history.push(float(obs.stamp), depth, np.asarray(obs.pose))
-        t0 = wall.now()
         seed += 1
-        try:
-            res = planner.plan(
-                np.asarray(obs.rgb),
-                depth,
-                goal,
-                n_candidates=n_cand,
-                steps=steps,
-                seed=seed,
-                select="random" if ctl.method == "s1_random" else "critic",
-                prev_depth=prev_depth,
-                ego=ego,
-            )
-        except ValueError as e:  # e.g. slots of another shape than this planner's
-            log.error("plan failed: %s", e)
+        if ahead is not None and not ctl.obs_peer:
+            inflight = ahead.submit(make_plan, now, obs, ctl, latency, got, seed)
             continue
-        measured = wall.now() - t0
-        available = now + (measured if comp.sim is None else latency.cost("plan", measured))
-        msg = PlanTraj(
-            stamp=now,
-            available=available,
-            traj=np.asarray(res.traj if rescue is None else rescue, np.float32),
-            candidates=np.asarray(res.candidates, np.float32),
-            scores=np.asarray(res.scores, np.float32),
-            slot_cycle=slot_cycle,
-            slot_k=slot_k,
-            slot_age=slot_age,
-            obs_stamp=float(obs.stamp),
-            compute_s=measured,
-            fallback=fallback,
-        )
-        if comp.sim is not None and available > now + early + 1e-9:
-            pending.append(msg)
-        else:
-            pub.put(msg)
+        msg = make_plan(now, obs, ctl, latency, got, seed)
+        if msg is not None:
+            release(msg, now, early)
 
 
 if __name__ == "__main__":
