@@ -33,10 +33,12 @@ def main() -> int:
 
     from sparkd.bench.learned import BenchWorker, WorkerSettings
     from sparkd.bench.runner import BenchSettings, get_method
+    from sparkd.config import resolve_config
     from sparkd.sim.episodes import make_episode
     from sparkd.sim.scenes import make_scene
 
     settings = BenchSettings(task="vln", latency=args.latency)
+    variant = resolve_config().planner.variant  # what the worker's planner process runs
     t0 = time.perf_counter()
     rows = []
     with BenchWorker(WorkerSettings(compute_ahead=not args.no_compute_ahead)) as worker:
@@ -59,6 +61,7 @@ def main() -> int:
     out = {
         "latency": args.latency,
         "compute_ahead": not args.no_compute_ahead,
+        "planner": variant,
         "startup_s": startup,
         "sim_s": sim,
         "wall_s": wall,
@@ -70,6 +73,7 @@ def main() -> int:
         print(
             f"{r['episode']:<22}{r['method']:<9}{r['sim_s']:>8.1f}{r['wall_s']:>8.1f}{r['x']:>8.2f}"
         )
+    print(f"planner {variant}, compute-ahead {'off' if args.no_compute_ahead else 'on'}")
     print(f"total: {sim:.1f} sim s / {wall:.1f} wall s = {sim / wall:.2f}x real time "
           f"(start-up {startup:.1f} s, not counted)")  # fmt: skip
     if args.json:

@@ -220,11 +220,11 @@ def main() -> int:
     slots = np.zeros(planner.slot_shape, np.float32)
     res: dict[str, dict[str, float]] = {}
     point = PointGoal(np.array([3.0, 1.0]))
-    planners = {"": planner}
+    planners = {", wide": planner}  # the daemon's default is the fast one (planner.variant)
     try:
         planners[", fast"] = FlowPlanner.load(variant="fast")
     except FileNotFoundError:
-        print("no shipped fast planner (sparkd train distill): timing the default one only")
+        print("no shipped fast planner (sparkd train distill): timing the wide one only")
     cycles: dict[str, Callable[[], object]] = {}
     for tag, p in planners.items():
         cycles[f"planner cycle point (Nc=16, J=5, critic{tag})"] = lambda p=p: p.plan(

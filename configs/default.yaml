@@ -31,9 +31,10 @@ planner:
   turn: false           # with route: turn in place while the route's waypoint lies behind
   slot_turn: false      # slot goals: turn in place while the slots' intent is back / sharp (seek)
   intent_checkpoint: null  # intent probe folder (null = shipped intent_label, for bridge_label)
-  variant: default      # shipped planner: default | fast (vector field distilled to width 64)
+  variant: fast         # shipped planner: fast (vector field distilled to width 64) | wide (128)
   checkpoint: null      # planner checkpoint folder (null = the shipped variant)
   critic_checkpoint: null  # safety critic checkpoint folder (null = shipped)
+  compute_ahead: false  # sim clock: plan while the driver steps (benchmark workers set it)
 reasoner:
   min_cycle_s: 0.5      # a cycle starts at most every 0.5 s (2 Hz under `zero`)
   max_tokens: 32

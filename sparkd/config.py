@@ -131,9 +131,11 @@ class PlannerSettings(Section):
     # shipped `intent_label`, which reads the seek front-end's `bridge_label`)
     slot_turn: bool = False
     intent_checkpoint: Path | None = None
-    # the shipped planner to run: "default", or "fast" (a vector field of width 64 distilled
-    # from it, `sparkd train distill`); `checkpoint` (a folder) takes precedence
-    variant: Literal["default", "fast"] = "default"
+    # the shipped planner to run: "fast" (a vector field of width 64 distilled from the wide
+    # one, `sparkd train distill`; the default since 2026-12-23) or "wide" (width 128, the one
+    # the bridges were trained against; "default" is its old name); `checkpoint` (a folder)
+    # takes precedence
+    variant: Literal["wide", "fast"] = "fast"
     # benchmark workers set this (`sparkd.bench.learned`): under the sim clock, compute a plan
     # while the driver steps its world and release it before the next tick's ack; exact only
     # for a driver that reads plans after each tick and acts on them from the next tick on
@@ -148,6 +150,11 @@ class PlannerSettings(Section):
         if value is not None and not (Path(value) / "model.safetensors").is_file():
             raise ValueError(f"{value} is not a checkpoint folder (no model.safetensors in it)")
         return value
+
+    @field_validator("variant", mode="before")
+    @classmethod
+    def _old_variant_name(cls, value: object) -> object:
+        return "wide" if value == "default" else value  # the wide planner's name until 2026-12-23
 
 
 class ReasonerSettings(Section):

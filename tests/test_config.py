@@ -32,6 +32,16 @@ def test_defaults() -> None:
     assert cfg.keys.plan_traj == "sparkd/robot0/plan/traj"
 
 
+def test_the_planner_variant_is_fast_by_default_and_default_is_an_old_name() -> None:
+    assert resolve_config(env={}).planner.variant == "fast"
+    assert resolve_config(overrides={"planner.variant": "wide"}, env={}).planner.variant == "wide"
+    # "default" named the wide planner until 2026-12-23; older commands still mean that one
+    env = {"SPARKD_PLANNER__VARIANT": "default"}
+    assert resolve_config(env=env).planner.variant == "wide"
+    with pytest.raises(ConfigError, match="variant"):
+        resolve_config(overrides={"planner.variant": "narrow"}, env={})
+
+
 def _write(tmp_path: Path, text: str) -> Path:
     path = tmp_path / "c.yaml"
     path.write_text(text)

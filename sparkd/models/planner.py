@@ -31,7 +31,11 @@ from sparkd.models.layers import Block, sinusoidal
 from sparkd.models.obs import ObsEncoder, depth_channel, goal_features, rgbd_tensor
 
 NONE, POINT, LANG = 0, 1, 2  # goal modalities m
-VARIANTS = {"default": "planner", "fast": "planner_fast"}  # shipped planners: asset folders
+# shipped planners: asset folders. "wide" (vector field at d = 128) is the one every bridge was
+# trained against and the teacher of "fast" (width 64, distilled), which the daemon and the
+# benchmark run by default since 2026-12-23 (`planner.variant`); "default" is wide's old name.
+VARIANTS = {"wide": "planner", "fast": "planner_fast"}
+VARIANT_ALIASES = {"default": "wide"}
 
 # (previous depth (B, 1, S, S) in [0, 1], ego-motion (B, 3) robot-frame dx, dy (m), dyaw (rad))
 Motion = tuple[torch.Tensor, torch.Tensor]
@@ -295,14 +299,16 @@ class FlowPlanner:
 
     @classmethod
     def load(
-        cls, path: str | None = None, critic_path: str | None = None, variant: str = "default"
+        cls, path: str | None = None, critic_path: str | None = None, variant: str = "wide"
     ) -> FlowPlanner:
-        """`path` = planner checkpoint folder (None = the shipped `variant`: "default", or
-        "fast", the distilled narrow vector field in `planner_fast`); the critic likewise."""
+        """`path` = planner checkpoint folder (None = the shipped `variant`: "wide", the one
+        the bridges were trained against, or "fast", the distilled narrow vector field in
+        `planner_fast`, which the daemon runs by default); the critic likewise."""
+        variant = VARIANT_ALIASES.get(variant, variant)
         if variant not in VARIANTS:
             raise ValueError(f"planner variant must be one of {sorted(VARIANTS)}, got {variant!r}")
         ckpt = resolve(path, VARIANTS[variant])
-        if ckpt is None and variant != "default":
+        if ckpt is None and variant != "wide":
             raise FileNotFoundError(f"no shipped {VARIANTS[variant]} checkpoint")
         if ckpt is None:
             net = FlowPlannerNet(PlannerConfig())

@@ -158,7 +158,7 @@ class PlannerOptions:
     turn: bool = False
     slot_turn: bool = False
     intent_checkpoint: str | None = None  # None = the shipped intent_label
-    variant: str = "default"  # the shipped planner: "default" or "fast"
+    variant: str = "fast"  # the shipped planner: "fast" or "wide" ("default": wide's old name)
     # Benchmark workers only: under the sim clock, ack a planning tick at once and compute its
     # plan on a thread while the driver steps its world, releasing it before the next tick's
     # ack. Exact for a driver that acts on a plan from the tick after the one it was made in

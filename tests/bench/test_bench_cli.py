@@ -74,8 +74,8 @@ def test_a_rerun_with_another_planner_is_refused_not_mixed(tmp_path: Path) -> No
     p = _bench(out, "--episodes", "1")
     assert p.returncode == 0, p.stderr
     before = (out / "results.jsonl").read_text()
-    assert {json.loads(x)["planner"] for x in before.splitlines()} == {"default"}
-    env = {**os.environ, "SPARKD_PLANNER__VARIANT": "fast"}
+    assert {json.loads(x)["planner"] for x in before.splitlines()} == {"fast"}
+    env = {**os.environ, "SPARKD_PLANNER__VARIANT": "wide"}
     again = _bench(out, "--episodes", "2", env=env)
     assert again.returncode == 2 and "use another --out" in again.stderr
     assert (out / "results.jsonl").read_text() == before  # nothing appended

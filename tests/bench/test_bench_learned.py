@@ -153,7 +153,7 @@ def test_the_slot_turn_through_components(tmp_path: Path) -> None:
         )
         assert p.returncode == 0, p.stderr[-3000:]
         (rows[name],) = _check_rows(tmp_path / name, {("vln", "stream", "idealized")})
-    assert rows["off"]["planner"] == "default" and rows["on"]["planner"] == "default,slot_turn"
+    assert rows["off"]["planner"] == "fast" and rows["on"]["planner"] == "fast,slot_turn"
     assert rows["on"]["trace_hash"] != rows["off"]["trace_hash"]
     # with the VLM's own answers the shipped probe does not apply: refused before anything runs
     cmd = [sys.executable, "-m", "sparkd", "bench", "--out", str(tmp_path / "vlm"), "--episodes",

@@ -30,7 +30,7 @@ def test_assets_within_budget_and_documented() -> None:
     assert total <= 25 * 2**20
 
 
-@pytest.mark.parametrize("variant", ["default", "fast"])
+@pytest.mark.parametrize("variant", ["wide", "fast"])
 def test_shipped_planner_runs(variant: str) -> None:
     from sparkd.models.planner import VARIANTS, FlowPlanner, PointGoal
 
@@ -44,13 +44,14 @@ def test_shipped_planner_runs(variant: str) -> None:
     assert res.traj[-1, 0] > 0.3  # an open view and a goal ahead: it moves forward
 
 
-def test_the_fast_planner_shares_c_t_and_samples_like_the_default() -> None:
+def test_the_fast_planner_shares_c_t_and_samples_like_the_wide_one() -> None:
     import torch
 
     from sparkd.models.planner import FlowPlanner, PointGoal
     from sparkd.train.distill import SHARED_PREFIXES
 
     default, fast = FlowPlanner.load(), FlowPlanner.load(variant="fast")
+    assert default.cfg.vf_width is None  # FlowPlanner.load() is the wide one, the teacher
     assert fast.cfg.vf_width is not None and fast.cfg.vf_width < default.cfg.d
     shared = {k: v for k, v in default.net.state_dict().items() if k.startswith(SHARED_PREFIXES)}
     fast_state = fast.net.state_dict()

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# Session of 2026-12-23 19:11 UTC: should the fast planner be the shipped default?
+#
+# The default planner misses the ≤ 20 ms cycle target on today's host by 0.4–0.8 ms (its dense
+# layers already run at the core's float32 FMA peak) and the one-worker ≥ 2× realistic target
+# with it (1.97×); the fast planner (`planner.variant: fast`, distilled 2026-12-18) takes 0.65×
+# of its time. On PointNav s1 it is within noise of the default on three paired blocks
+# (val −0.8, val +5.0, test −3.0). VLN with it has not been measured. Nothing is trained.
+#
+# Rule, written at 19:13 UTC before either arm was run: on fresh val VLN offsets 1640..1759
+# (120 paired episodes; `stream`, the shipped seek front-end, in-process `run_vln`, 0.15 s
+# prefill + 0.03 s per token), the fast planner becomes the shipped default only if its paired
+# ΔSR (fast − default) ≥ −2.5 points and its ΔCol ≤ +2.5 points (point estimates: no worse by
+# more than three episodes in 120; the CI cannot show equivalence at this size, and the gain
+# sought is speed, which is measured apart). Otherwise the default stays and the fast planner
+# stays opt-in. One block only, whatever it says.
+set -euo pipefail
+py=.venv/bin/python
+D=docs/recipes/2026-12-23b
+R=docs/results/f3_val/2026-12-23b
+mkdir -p runs/fastvln "$R"
+# the two arms side by side on the 2 cores
+PLANNER=default $py $D/vln_eval.py seek 120 1640 $R/vln_seek_default_1640.json > runs/fastvln/default.log &
+PLANNER=fast $py $D/vln_eval.py seek 120 1640 $R/vln_seek_fast_1640.json > runs/fastvln/fast.log
+wait
+$py docs/recipes/2026-12-22/paired_logs.py runs/fastvln/default.log runs/fastvln/fast.log
+# 20:01 UTC read (120 paired; A = default, B = fast): SR 25.8 vs 23.3, ΔSR −2.5 [−10.8, +5.8]
+# (12 up, 15 down); Col 18.3 vs 18.3, ΔCol +0.0 [−6.7, +6.7]; ends A 51 stop / 47 timeout /
+# 22 contact, B 55 / 43 / 22. The rule is met, at its boundary (ΔSR = −2.5 exactly, ΔCol 0):
+# the fast planner becomes the shipped default of the daemon and the benchmark
+# (`planner.variant: fast`); the wide one stays as `planner.variant: wide`.
+
+# 20:08 UTC, the one test shot for the new default, declared before it runs and reported whatever
+# it says: the shipped s1 stack with the fast planner on test PointNav 200000..200199 (the
+# episodes of docs/results/f3_test/test_s1_pace13_{0,100}.json, the wide planner, and of
+# test_pathfollower.json), τ* by the critic and, for the critic ablation, by a random pick.
+R2=docs/results/f3_test/2026-12-23b
+mkdir -p $R2
+$py $D/pn_eval.py 200 0 $R2/test_s1_fast.json test variant=fast > runs/fastvln/test_s1_fast.log &
+$py $D/pn_eval.py 200 0 $R2/test_s1_fast_random.json test variant=fast select=random > runs/fastvln/test_s1_fast_random.log
+wait
+$py docs/recipes/2026-12-14/paired_test.py \
+  wide=docs/results/f3_test/test_s1_pace13_0.json,docs/results/f3_test/test_s1_pace13_100.json \
+  fast=$R2/test_s1_fast.json fast_random=$R2/test_s1_fast_random.json \
+  pathfollower=docs/results/f3_test/test_pathfollower.json \
+  --pairs fast-wide fast-fast_random fast-pathfollower
