@@ -1,9 +1,11 @@
-"""[SLOT_TURN=1 [SLOT_TURN_ON=back]] [DIRECT_LOS=1] [SIZE_CHECK=0|1] \
+"""[PLANNER=wide|fast] [SLOT_TURN=1 [SLOT_TURN_ON=back]] [DIRECT_LOS=1] [SIZE_CHECK=0|1] \
     python docs/recipes/2026-12-22c/vln_eval.py FRONT_END N OFFSET OUT [SPLIT]
 
 As docs/recipes/2026-12-22/vln_eval.py (VLN `stream` in process, `run_vln`, 0.15 s prefill + 0.03 s
 per token, the shipped models; FRONT_END `vlm` or `seek`), plus:
 
+* PLANNER: the shipped planner variant, `wide` (default; the shipped default until 2026-12-23,
+  then named `default`, which is still accepted) or `fast` (added 2026-12-23b);
 * SLOT_TURN=1: the planner's turn in place on the slots' intent (`sparkd.models.intent.SlotTurn`
   with the shipped `intent_label` probe); SLOT_TURN_ON: the intents that start a turn, comma-
   separated (default "sharp left,sharp right,back");
@@ -43,7 +45,7 @@ split = sys.argv[5] if len(sys.argv) > 5 else "val"
 if front_end not in ("vlm", "seek"):
     raise SystemExit(f"FRONT_END must be vlm or seek, got {front_end!r}")
 seek = front_end == "seek"
-reasoner, planner = VlmReasoner.load(), FlowPlanner.load()
+reasoner, planner = VlmReasoner.load(), FlowPlanner.load(variant=os.environ.get("PLANNER", "wide"))
 if os.environ.get("SLOT_PACE"):
     planner.slot_pace = float(os.environ["SLOT_PACE"])
 bridge = LatentBridge.load(str(asset_dir("bridge_label")) if seek else None)
@@ -81,7 +83,7 @@ for i, spec in enumerate(make_episodes("vln", split, n, seed_offset=off)):
     vetoes = made[-1].size_vetoes if made else 0
     rows[str(off + i)] = [int(r.success), int(r.collision), round(r.geodesic_end, 2), r.end_reason, vetoes, slot_turn.turns if slot_turn else 0]
     print(episode_line(off + i, r), f"size_vetoes {vetoes}", f"({time.monotonic() - t0:.0f} s)", flush=True)
-    meta = dict(mode=f"stream, front_end {front_end}, slot_pace {planner.slot_pace}, detector {os.environ.get('DETECTOR') or 'shipped'}, size_check {force or 'shipped'}, slot_turn {slot_turn is not None} on {_on if slot_turn else None}, direct_los {os.environ.get('DIRECT_LOS') == '1'}, turn_clamp {os.environ.get('TURN_CLAMP')}, turn_weight {os.environ.get('TURN_WEIGHT')}, away_weight {os.environ.get('AWAY_WEIGHT')}", split=split, eval_s=round(time.monotonic() - t0, 1),
+    meta = dict(mode=f"stream, planner {os.environ.get('PLANNER', 'wide')}, front_end {front_end}, slot_pace {planner.slot_pace}, detector {os.environ.get('DETECTOR') or 'shipped'}, size_check {force or 'shipped'}, slot_turn {slot_turn is not None} on {_on if slot_turn else None}, direct_los {os.environ.get('DIRECT_LOS') == '1'}, turn_clamp {os.environ.get('TURN_CLAMP')}, turn_weight {os.environ.get('TURN_WEIGHT')}, away_weight {os.environ.get('AWAY_WEIGHT')}", split=split, eval_s=round(time.monotonic() - t0, 1),
                 columns=["success", "collision", "NE (m)", "end_reason", "size_vetoes", "slot_turns_cumulative"])  # fmt: skip
     out.write_text(json.dumps(dict(**meta, rows=rows)))
 s = np.array([v[0] for v in rows.values()], float)

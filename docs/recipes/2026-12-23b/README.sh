@@ -19,9 +19,10 @@ py=.venv/bin/python
 D=docs/recipes/2026-12-23b
 R=docs/results/f3_val/2026-12-23b
 mkdir -p runs/fastvln "$R"
-# the two arms side by side on the 2 cores
-PLANNER=default $py $D/vln_eval.py seek 120 1640 $R/vln_seek_default_1640.json > runs/fastvln/default.log &
-PLANNER=fast $py $D/vln_eval.py seek 120 1640 $R/vln_seek_fast_1640.json > runs/fastvln/fast.log
+# the two arms side by side on the 2 cores (the run used a copy of 2026-12-22c/vln_eval.py with
+# the PLANNER option, since folded into that script; "default" is the wide planner's old name)
+PLANNER=default $py docs/recipes/2026-12-22c/vln_eval.py seek 120 1640 $R/vln_seek_default_1640.json > runs/fastvln/default.log &
+PLANNER=fast $py docs/recipes/2026-12-22c/vln_eval.py seek 120 1640 $R/vln_seek_fast_1640.json > runs/fastvln/fast.log
 wait
 $py docs/recipes/2026-12-22/paired_logs.py runs/fastvln/default.log runs/fastvln/fast.log
 # 20:01 UTC read (120 paired; A = default, B = fast): SR 25.8 vs 23.3, ΔSR −2.5 [−10.8, +5.8]
@@ -44,3 +45,14 @@ $py docs/recipes/2026-12-14/paired_test.py \
   fast=$R2/test_s1_fast.json fast_random=$R2/test_s1_fast_random.json \
   pathfollower=docs/results/f3_test/test_pathfollower.json \
   --pairs fast-wide fast-fast_random fast-pathfollower
+
+# The wide planner on the same 200 test episodes at this commit (the stack around the planner
+# changed since the 2026-12-18 files above, in opt-in parts only, so the two should agree; this is
+# the paired arm), in two halves side by side; then the VLN checks of F3 with the fast planner.
+$py $D/pn_eval.py 100 0 runs/fastvln/test_s1_wide_0.json test variant=wide > runs/fastvln/test_s1_wide_0.log &
+$py $D/pn_eval.py 100 100 runs/fastvln/test_s1_wide_100.json test variant=wide > runs/fastvln/test_s1_wide_100.log
+wait
+$py docs/recipes/2026-12-14/paired_test.py \
+  wide=runs/fastvln/test_s1_wide_0.json,runs/fastvln/test_s1_wide_100.json \
+  fast=$R2/test_s1_fast.json --pairs fast-wide
+$py $D/vln_checks.py fast $R2/test_vln_checks_fast.json
