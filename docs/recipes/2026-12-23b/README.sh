@@ -56,3 +56,17 @@ $py docs/recipes/2026-12-14/paired_test.py \
   wide=runs/fastvln/test_s1_wide_0.json,runs/fastvln/test_s1_wide_100.json \
   fast=$R2/test_s1_fast.json --pairs fast-wide
 $py $D/vln_checks.py fast $R2/test_vln_checks_fast.json
+# 20:31 UTC read (the fast arms): s1 fast 67.0 [60.5, 73.5], Col 16.5; random pick 60.0, Col 26.0;
+# critic − random Col −9.5 [−15.5, −3.5]; fast − pathfollower Col −31.0 [−38.5, −23.5].
+# 20:44 UTC read (the wide arm at this commit): 67.5 [61.0, 74.0], Col 14.5; fast − wide SR −0.5
+# [−6.5, +5.0], Col +2.0 [−3.0, +7.0]; wide now − wide 2026-12-18 +2.5 [+0.5, +5.0] (5 episodes).
+# 20:47 UTC read (VLN checks, fast): sensitivity 85.9 % (110 pairs × 2); early intent 90 / 91 /
+# 95 / 96 % at 1/8, 1/4, 1/2, 3/4.
+
+# Speed, nothing else running (docs/performance.md "2026-12-23 20:02 UTC"):
+for v in wide fast; do
+  SPARKD_PLANNER__VARIANT=$v $py benchmarks/bench_speed.py --episodes 4 --no-compute-ahead --json runs/perf/bs_${v}_off.json
+  SPARKD_PLANNER__VARIANT=$v $py benchmarks/bench_speed.py --episodes 4 --json runs/perf/bs_${v}_on.json
+done
+$py benchmarks/models.py --repeats 100 --json runs/perf/models_2026-12-23c.json
+make demo  # then: rm -rf docs/results/quick && cp -r runs/demo docs/results/quick
