@@ -298,7 +298,7 @@ def run_bench(
     models = models_in_use()
     earlier = [r for r in read_results(results) if r.get("task") == settings.task]
     for key, now in models.items():
-        other = {str(r.get(key, MODEL_DEFAULTS[key])) for r in earlier} - {now}
+        other = {_canonical(key, str(r.get(key, MODEL_DEFAULTS[key]))) for r in earlier} - {now}
         if other:
             raise ValueError(
                 f"{results} holds {settings.task} runs made with {key} {sorted(other)}, and this "
@@ -336,6 +336,13 @@ def run_bench(
 
 
 MODEL_DEFAULTS = {"planner": "default", "reasoner": "shipped"}  # rows written before the keys
+
+
+def _canonical(key: str, value: str) -> str:
+    """A row's model label as written today: rows before 2026-12-23 name the wide planner
+    `default` (its old name), e.g. "default,slot_turn" is "wide,slot_turn"."""
+    head, sep, rest = value.partition(",")
+    return f"wide{sep}{rest}" if key == "planner" and head == "default" else value
 
 
 def models_in_use() -> dict[str, str]:

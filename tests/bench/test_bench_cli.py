@@ -85,3 +85,21 @@ def test_a_rerun_with_another_planner_is_refused_not_mixed(tmp_path: Path) -> No
     again = _bench(out, "--episodes", "2", env=env)
     assert again.returncode == 2 and "reasoner" in again.stderr
     assert (out / "results.jsonl").read_text() == before
+
+
+def test_rows_of_the_wide_planner_under_its_old_name_resume_as_wide(tmp_path: Path) -> None:
+    """Rows written before 2026-12-23 say planner "default" for the wide planner: a rerun with
+    `planner.variant: wide` resumes them, one with the (now default) fast planner is refused."""
+    out = tmp_path / "run"
+    wide = {**os.environ, "SPARKD_PLANNER__VARIANT": "wide"}
+    p = _bench(out, "--episodes", "1", env=wide)
+    assert p.returncode == 0, p.stderr
+    results = out / "results.jsonl"
+    rows = [json.loads(x) for x in results.read_text().splitlines()]
+    assert {r["planner"] for r in rows} == {"wide"}
+    results.write_text("".join(json.dumps({**r, "planner": "default"}) + "\n" for r in rows))
+    refused = _bench(out, "--episodes", "2")
+    assert refused.returncode == 2 and "use another --out" in refused.stderr
+    resumed = _bench(out, "--episodes", "2", env=wide)
+    assert resumed.returncode == 0, resumed.stderr
+    assert len(results.read_text().splitlines()) == 2 * len(rows)
