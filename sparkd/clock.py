@@ -20,6 +20,7 @@ A follower must ack the current tick before it sleeps past it, or the driver can
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import difflib
 import logging
 import math
@@ -173,7 +174,11 @@ class SimClock(_VirtualTime):
                 self._ticks.append(TickInfo(int(msg.tick), float(msg.sim_time), float(msg.dt)))
                 resend = False
         if resend:  # the driver re-sent a tick we acked: our ack was lost or early
-            self._send_ack(int(msg.tick))
+            from sparkd.bus.pubsub import PublisherClosed
+
+            # a resend arriving while this follower closes needs no answer any more
+            with contextlib.suppress(PublisherClosed):
+                self._send_ack(int(msg.tick))
 
     @property
     def last_tick(self) -> TickInfo | None:

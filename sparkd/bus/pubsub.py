@@ -32,6 +32,10 @@ log = logging.getLogger(__name__)
 Message = Any  # a frozen sparkd.wire message dataclass (has v, seq, stamp)
 
 
+class PublisherClosed(RuntimeError):
+    """put() on a publisher that was closed."""
+
+
 class Publisher:
     """Publishes wire messages on one key; replaces ``msg.seq`` with its own counter (from 1)."""
 
@@ -47,6 +51,7 @@ class Publisher:
         self.counters = counters if counters is not None else BusCounters()
         self._seq = 0
         self._lock = threading.Lock()  # put() may be called from several tasks' threads
+        self._closed = False
         if realtime:
             self._pub = session.declare_publisher(
                 key,
@@ -74,6 +79,8 @@ class Publisher:
     def put(self, msg: Message) -> Message:
         """Stamp ``msg`` with the next sequence number, encode and publish it; returns the sent message."""
         with self._lock:
+            if self._closed:
+                raise PublisherClosed(f"publisher for {self.key!r} is closed")
             self._seq += 1
             out = dataclasses.replace(msg, seq=self._seq)
             self._pub.put(encode(out))
@@ -81,8 +88,13 @@ class Publisher:
         return out
 
     def close(self) -> None:
-        """Undeclare the publisher."""
-        self._pub.undeclare()  # type: ignore[no-untyped-call]
+        """Undeclare the publisher (once; never while a put() on another thread is under way:
+        zenoh's binding refuses that with "Already borrowed")."""
+        with self._lock:
+            if self._closed:
+                return
+            self._closed = True
+            self._pub.undeclare()  # type: ignore[no-untyped-call]
 
     def __enter__(self) -> Publisher:
         return self

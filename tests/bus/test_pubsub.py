@@ -103,3 +103,37 @@ def test_slot_feeder_writes_zenoh_slots_into_a_local_buffer(
         feeder.close()
         pub.close()
         remote.close()
+
+
+def test_a_closed_publisher_refuses_puts_and_closes_once(listener: zenoh.Session) -> None:
+    """close() and put() serialise: a put racing a close either goes out or raises
+    PublisherClosed, never zenoh's "Already borrowed" (a flaky clock test found that race)."""
+    import threading
+
+    from sparkd.bus.pubsub import Publisher, PublisherClosed
+    from sparkd.wire import ClockAck
+
+    keys = KeySpace()
+    pub = Publisher(listener, keys.clock_ack("racer"), realtime=False)
+    sent, refused, other = [0], [0], []
+
+    def spam() -> None:
+        for i in range(5000):
+            try:
+                pub.put(ClockAck(stamp=0.0, tick=i, component="racer"))
+                sent[0] += 1
+            except PublisherClosed:
+                refused[0] += 1
+            except Exception as e:  # any other error is the bug
+                other.append(e)
+
+    t = threading.Thread(target=spam)
+    t.start()
+    time.sleep(0.01)
+    pub.close()
+    t.join(10)
+    pub.close()  # a second close is a no-op
+    assert not other, other[:3]
+    assert sent[0] + refused[0] == 5000 and refused[0] > 0
+    with pytest.raises(PublisherClosed, match="closed"):
+        pub.put(ClockAck(stamp=0.0, tick=0, component="racer"))
