@@ -70,3 +70,14 @@ for v in wide fast; do
 done
 $py benchmarks/models.py --repeats 100 --json runs/perf/models_2026-12-23c.json
 make demo  # then: rm -rf docs/results/quick && cp -r runs/demo docs/results/quick
+
+# 21:21 UTC, declared before it runs, a measurement with no choice attached: VLN `stream` with the
+# seek front-end and the fast planner on test 200000..200099 (the episodes of
+# docs/results/f3_test/vln_seek_directlos_2026-12-22b_0.json, the wide planner), in two halves.
+PLANNER=fast $py docs/recipes/2026-12-22c/vln_eval.py seek 50 0 $R2/test_vln_seek_fast_0.json test > $R2/test_vln_seek_fast_0.log &
+PLANNER=fast $py docs/recipes/2026-12-22c/vln_eval.py seek 50 50 $R2/test_vln_seek_fast_50.json test > $R2/test_vln_seek_fast_50.log
+wait
+# 21:33 UTC read: fast 30.0 % [21, 39], Col 13.0 (ends 58 stop / 29 timeout / 13 contact); the
+# wide planner's file of 2026-12-22b on the same 100: 23.0 %, Col 16.0; paired fast − wide +7.0
+# [0.0, +14.0] (11 up, 4 down), Col −3.0 [−9, +3] (10 000 resamples, seed 0). The wide arm is of
+# another commit, and not rerun here.
