@@ -1,10 +1,11 @@
-"""python docs/recipes/2026-12-23/pn_fullmap.py N OFFSET OUT
+"""python docs/recipes/2026-12-23/pn_fullmap.py N OFFSET OUT [variant=fast]
 
 A privileged bound, not a method: the shipped `s1` (as pn_paced.py without paced=) whose own map
 starts with the scene's true static occupancy (walls and furniture, in the kept layer at the
 clamp's maximum) instead of empty, so its route is the true shortest route from the first plan;
 the planner and critic still see only the camera. Paired with pn_paced.py's base arm on the same
-val episodes, it bounds what any mapping or exploration improvement could win for s1.
+val episodes, it bounds what any mapping or exploration improvement could win for s1. variant=fast:
+the fast planner (the shipped default since 2026-12-23) in place of the wide one.
 """
 
 import json
@@ -49,12 +50,13 @@ def reset(self, start_xy, goal_xy):  # type: ignore[no-untyped-def]
 World.__init__ = init  # type: ignore[method-assign]
 reset_orig = EgoMap.reset
 EgoMap.reset = reset  # type: ignore[method-assign]
-planner = FlowPlanner.load()
+opt = dict(a.split("=", 1) for a in sys.argv[4:])
+planner = FlowPlanner.load(variant=opt.get("variant", "default"))
 rows = []
 t0 = time.monotonic()
 for i, spec in enumerate(make_episodes("pointnav", "val", n, seed_offset=off)):
     r = run_pointnav(spec, planner, route=EgoMapConfig(), recovery=RecoveryConfig())
     rows.append(r)
     print(episode_line(off + i, r), flush=True)
-meta = dict(split="val", offset=off, options={"fullmap": 1}, eval_s=round(time.monotonic() - t0, 1))
+meta = dict(split="val", offset=off, options={"fullmap": 1, **opt}, eval_s=round(time.monotonic() - t0, 1))
 print(json.dumps(save_rows(out, rows, **meta)), flush=True)

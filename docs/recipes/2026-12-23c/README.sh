@@ -55,3 +55,12 @@ $py docs/recipes/2026-12-14/paired_test.py all=docs/results/f3_val/2026-12-23c/v
 # Col 15.0. With 2026-12-23b's 200000..200099 (30.0 %): 200 test episodes, stream with the seek
 # front-end and the fast planner, SR 30.0 % [23.5, 36.5], Col 14.0 % [9.5, 19.0]; ends 110 stop /
 # 62 timeout / 28 contact (10 000 resamples, seed 0).
+
+# 22:56 UTC, the same bound's other half on the same 120 episodes (a diagnostic, nothing chosen):
+# the shipped s1 (fast planner) and s1 whose own map starts with the true walls and furniture.
+$py docs/recipes/2026-12-23/pn_paced.py 120 8060 docs/results/f3_val/2026-12-23c/val_8060_s1.json val variant=fast
+$py docs/recipes/2026-12-23/pn_fullmap.py 120 8060 docs/results/f3_val/2026-12-23c/val_8060_s1_fullmap.json variant=fast
+$py docs/recipes/2026-12-14/paired_test.py all=docs/results/f3_val/2026-12-23c/val_8060_expert_all.json \
+  seen2=docs/results/f3_val/2026-12-23c/val_8060_expert_seen2.json \
+  full=docs/results/f3_val/2026-12-23c/val_8060_s1_fullmap.json s1=docs/results/f3_val/2026-12-23c/val_8060_s1.json \
+  --pairs full-s1 seen2-full all-seen2
