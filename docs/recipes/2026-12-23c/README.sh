@@ -64,3 +64,8 @@ $py docs/recipes/2026-12-14/paired_test.py all=docs/results/f3_val/2026-12-23c/v
   seen2=docs/results/f3_val/2026-12-23c/val_8060_expert_seen2.json \
   full=docs/results/f3_val/2026-12-23c/val_8060_s1_fullmap.json s1=docs/results/f3_val/2026-12-23c/val_8060_s1.json \
   --pairs full-s1 seen2-full all-seen2
+# 23:16 UTC read (the same 120 episodes): s1 55.0 % [46.7, 64.2], Col 27.5 (ends: 33 contacts, 21
+# timeouts); s1 with the true map 75.0 % [67.5, 82.5], Col 18.3 (22, 8). True map − s1: +20.0
+# [+11.7, +28.3], Col −9.2 [−16.7, −1.7]. The seen-walker expert (2 s) − s1 with the true map:
+# +3.3 [−5.8, +12.5], Col +1.7 [−6.7, +10.0]; the expert with every walker − seen (2 s): +8.3
+# [+0.0, +16.7], Col −10.8 [−17.5, −4.2].
