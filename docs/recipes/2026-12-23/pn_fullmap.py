@@ -1,11 +1,12 @@
-"""python docs/recipes/2026-12-23/pn_fullmap.py N OFFSET OUT [variant=fast]
+"""python docs/recipes/2026-12-23/pn_fullmap.py N OFFSET OUT [variant=fast] [part=walls]
 
 A privileged bound, not a method: the shipped `s1` (as pn_paced.py without paced=) whose own map
 starts with the scene's true static occupancy (walls and furniture, in the kept layer at the
 clamp's maximum) instead of empty, so its route is the true shortest route from the first plan;
 the planner and critic still see only the camera. Paired with pn_paced.py's base arm on the same
 val episodes, it bounds what any mapping or exploration improvement could win for s1. variant=fast:
-the fast planner (the shipped default since 2026-12-23) in place of the wide one.
+the fast planner (the shipped default since 2026-12-23) in place of the wide one. part=walls: the
+map starts with the walls and the building's structure only (`Box.obj == -1`), not the furniture.
 """
 
 import json
@@ -19,6 +20,7 @@ from sparkd.models.egomap import EgoMap, EgoMapConfig
 from sparkd.models.planner import FlowPlanner
 from sparkd.models.recovery import RecoveryConfig
 from sparkd.sim.episodes import make_episodes
+from sparkd.sim.grid import rasterize_boxes
 from sparkd.sim.world import World
 from sparkd.train.evaluate import episode_line, run_pointnav, save_rows
 
@@ -43,7 +45,11 @@ def reset(self, start_xy, goal_xy):  # type: ignore[no-untyped-def]
     sh, sw = scene.shape
     inside = (rc[..., 0] >= 0) & (rc[..., 0] < sh) & (rc[..., 1] >= 0) & (rc[..., 1] < sw)
     rc = np.clip(rc, 0, [sh - 1, sw - 1])
-    occ = ~inside | scene.occupancy[rc[..., 0], rc[..., 1]]
+    grid = scene.occupancy
+    if opt.get("part") == "walls":
+        boxes = [(b.xmin, b.ymin, b.xmax, b.ymax) for b in scene.boxes if b.blocking and b.obj == -1]
+        grid = rasterize_boxes(scene.shape, scene.resolution, boxes)
+    occ = ~inside | grid[rc[..., 0], rc[..., 1]]
     self._kept[occ] = self.cfg.clamp[1]
 
 

@@ -69,3 +69,16 @@ $py docs/recipes/2026-12-14/paired_test.py all=docs/results/f3_val/2026-12-23c/v
 # [+11.7, +28.3], Col −9.2 [−16.7, −1.7]. The seen-walker expert (2 s) − s1 with the true map:
 # +3.3 [−5.8, +12.5], Col +1.7 [−6.7, +10.0]; the expert with every walker − seen (2 s): +8.3
 # [+0.0, +16.7], Col −10.8 [−17.5, −4.2].
+
+# 23:18 UTC, a diagnostic declared before it runs (nothing is chosen on it): of the true map's
+# +20.0 on 8060..8179, how much do the walls alone give (the layout a learned prior over unseen
+# space would have to predict), without the furniture? pn_fullmap.py part=walls, in two halves.
+$py docs/recipes/2026-12-23/pn_fullmap.py 60 8060 docs/results/f3_val/2026-12-23c/val_8060_s1_walls_a.json variant=fast part=walls &
+$py docs/recipes/2026-12-23/pn_fullmap.py 60 8120 docs/results/f3_val/2026-12-23c/val_8060_s1_walls_b.json variant=fast part=walls
+wait
+$py docs/recipes/2026-12-14/paired_test.py s1=docs/results/f3_val/2026-12-23c/val_8060_s1.json \
+  walls=docs/results/f3_val/2026-12-23c/val_8060_s1_walls_a.json,docs/results/f3_val/2026-12-23c/val_8060_s1_walls_b.json \
+  full=docs/results/f3_val/2026-12-23c/val_8060_s1_fullmap.json --pairs walls-s1 full-walls
+# 23:43 UTC read (120): s1 with the walls only 71.7 % [63.3, 79.2], Col 20.8 (25 contacts, 9
+# timeouts); walls − s1 +16.7 [+9.2, +24.2], Col −6.7 [−12.5, −0.8]; full map − walls +3.3 [−2.5,
+# +9.2]. Most of the true map's worth to s1 on this block is the building's walls.
