@@ -79,6 +79,6 @@ wait
 $py docs/recipes/2026-12-14/paired_test.py s1=docs/results/f3_val/2026-12-23c/val_8060_s1.json \
   walls=docs/results/f3_val/2026-12-23c/val_8060_s1_walls_a.json,docs/results/f3_val/2026-12-23c/val_8060_s1_walls_b.json \
   full=docs/results/f3_val/2026-12-23c/val_8060_s1_fullmap.json --pairs walls-s1 full-walls
-# 23:43 UTC read (120): s1 with the walls only 71.7 % [63.3, 79.2], Col 20.8 (25 contacts, 9
+# 23:42 UTC read (120): s1 with the walls only 71.7 % [63.3, 79.2], Col 20.8 (25 contacts, 9
 # timeouts); walls − s1 +16.7 [+9.2, +24.2], Col −6.7 [−12.5, −0.8]; full map − walls +3.3 [−2.5,
 # +9.2]. Most of the true map's worth to s1 on this block is the building's walls.
