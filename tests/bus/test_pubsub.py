@@ -116,24 +116,32 @@ def test_a_closed_publisher_refuses_puts_and_closes_once(listener: zenoh.Session
     keys = KeySpace()
     pub = Publisher(listener, keys.clock_ack("racer"), realtime=False)
     sent, refused, other = [0], [0], []
+    going = threading.Event()
 
+    # puts until the publisher refuses one, so the close always lands mid-stream
     def spam() -> None:
-        for i in range(5000):
+        deadline = time.monotonic() + 10.0
+        while time.monotonic() < deadline:
             try:
-                pub.put(ClockAck(stamp=0.0, tick=i, component="racer"))
+                pub.put(ClockAck(stamp=0.0, tick=sent[0], component="racer"))
                 sent[0] += 1
+                if sent[0] == 200:
+                    going.set()
             except PublisherClosed:
                 refused[0] += 1
+                return
             except Exception as e:  # any other error is the bug
                 other.append(e)
+                return
 
     t = threading.Thread(target=spam)
     t.start()
-    time.sleep(0.01)
+    assert going.wait(30.0), "the putting thread never got going"
     pub.close()
-    t.join(10)
+    t.join(30.0)
     pub.close()  # a second close is a no-op
+    assert not t.is_alive()
     assert not other, other[:3]
-    assert sent[0] + refused[0] == 5000 and refused[0] > 0
+    assert sent[0] >= 200 and refused[0] == 1
     with pytest.raises(PublisherClosed, match="closed"):
         pub.put(ClockAck(stamp=0.0, tick=0, component="racer"))
