@@ -23,12 +23,17 @@ updates, when the robot leaves it or when a newly seen obstacle blocks it.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy import ndimage
 
 from sparkd.sim.geodesic import descend_path, geodesic_field, resample
+
+if TYPE_CHECKING:
+    from sparkd.models.layout_prior import LayoutPrior
 
 
 @dataclass(frozen=True)
@@ -66,6 +71,19 @@ class EgoMapConfig:
     # stretches of a seen wall no longer read as openings
     wall_prior_m: float = 0.0
     wall_prior_min_m: float = 1.0
+    # the learned layout prior (`sparkd.models.layout_prior`; 0 = off): a never-observed cell
+    # the prior calls wall with probability p (spread by `inflate_m`) costs 1 + layout_cost * p
+    # per metre to cross instead of 1, so the route prefers ways seen or expected open and still
+    # crosses a predicted wall where it knows no other way
+    layout_cost: float = 0.0
+    layout_checkpoint: str | None = None  # None: the shipped prior
+
+
+@functools.lru_cache(maxsize=4)
+def _layout_prior(path: str | None) -> LayoutPrior:
+    from sparkd.models.layout_prior import LayoutPrior
+
+    return LayoutPrior.load(path)
 
 
 class EgoMap:
@@ -73,6 +91,9 @@ class EgoMap:
 
     def __init__(self, cfg: EgoMapConfig | None = None) -> None:
         self.cfg = cfg or EgoMapConfig()
+        self._prior = (
+            _layout_prior(self.cfg.layout_checkpoint) if self.cfg.layout_cost > 0 else None
+        )
         self._kept = np.zeros((1, 1), np.float32)  # walls and low furniture: kept
         self._fading = np.zeros((1, 1), np.float32)  # person-high obstacles: fade
         self._stamp: float | None = None
@@ -110,6 +131,16 @@ class EgoMap:
     def occupancy(self) -> np.ndarray:
         """bool (H, W): cells the robot has seen occupied (either layer)."""
         return self.kept | self.fading
+
+    @property
+    def known(self) -> np.ndarray:
+        """bool (H, W): cells any ray has reached (seen free or occupied, either layer)."""
+        return (self._kept != 0) | (self._fading != 0)
+
+    @property
+    def origin(self) -> np.ndarray:
+        """(2,) world x, y of cell (0, 0)'s lower-left corner."""
+        return self._origin.copy()
 
     @property
     def kept(self) -> np.ndarray:
@@ -260,16 +291,31 @@ class EgoMap:
             tries.append((self.kept, c.inflate_m))
         if c.fallback_inflate_m is not None:
             tries.append((self.kept if c.people_fallback else self.occupancy, c.fallback_inflate_m))
+        wall_p = self.layout_wall_probability() if self._prior is not None else None
+        speed = None if wall_p is None else 1.0 / (1.0 + c.layout_cost * wall_p)
         for occ, inflate in tries:
             free = self._free(pose_xy, inflate, occ)
-            field = geodesic_field(free, self._origin, c.resolution, self._goal)
+            field = geodesic_field(free, self._origin, c.resolution, self._goal, speed=speed)
+            # the string is pulled only through cells the prior does not call wall
+            sight = free if wall_p is None else free & (wall_p < 0.5)
             try:
                 return descend_path(
-                    field, free, self._origin, c.resolution, pose_xy, self._goal, 0.25
+                    field, sight, self._origin, c.resolution, pose_xy, self._goal, 0.25
                 )
             except ValueError:
                 continue
         return None
+
+    def layout_wall_probability(self) -> np.ndarray:
+        """float32 (H, W): the layout prior's P(wall) on never-observed cells, spread over
+        `inflate_m` as the route's obstacles are (0 on observed cells; all 0 without a prior)."""
+        if self._prior is None:
+            return np.zeros(self._kept.shape, np.float32)
+        known = self.known
+        p = self._prior.wall_probability(self.kept, known)
+        p[known] = 0.0
+        k = max(1, round(self.cfg.inflate_m / self.cfg.resolution))
+        return ndimage.maximum_filter(p, size=2 * k + 1)  # type: ignore[no-any-return]
 
     def waypoint(self, pose: np.ndarray) -> np.ndarray:
         """World (2,): the point `lookahead_m` along the route (the goal itself when nearer)."""

@@ -15,9 +15,15 @@ _NEIGHBOURS = np.array([(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1
 
 
 def geodesic_field(
-    free: np.ndarray, origin: np.ndarray, resolution: float, goal_xy: np.ndarray
+    free: np.ndarray,
+    origin: np.ndarray,
+    resolution: float,
+    goal_xy: np.ndarray,
+    speed: np.ndarray | None = None,
 ) -> np.ndarray:
-    """float32 (H, W): geodesic distance (m) to `goal_xy` through `free` (bool); inf elsewhere."""
+    """float32 (H, W): geodesic distance (m) to `goal_xy` through `free` (bool); inf elsewhere.
+    With `speed` (H, W) in (0, 1]: the travel time at that speed instead (a cell of speed 1/3
+    costs three times its length), a weighted distance."""
     h, w = free.shape
     ys = origin[1] + (np.arange(h) + 0.5) * resolution
     xs = origin[0] + (np.arange(w) + 0.5) * resolution
@@ -34,7 +40,11 @@ def geodesic_field(
     phi[gc[1], gc[0]] = min(phi[gc[1], gc[0]], -1e-3)
     mask[gc[1], gc[0]] = False
     try:
-        d = skfmm.distance(np.ma.MaskedArray(phi, mask), dx=resolution)
+        masked = np.ma.MaskedArray(phi, mask)
+        if speed is None:
+            d = skfmm.distance(masked, dx=resolution)
+        else:
+            d = skfmm.travel_time(masked, np.asarray(speed, np.float64), dx=resolution)
     except ValueError:  # no free neighbour: nothing is reachable
         out = np.full((h, w), np.inf, dtype=np.float32)
         out[gc[1], gc[0]] = 0.0

@@ -75,6 +75,7 @@ def run_pointnav(
     recovery: RecoveryConfig | None = None,
     walkers: WatchConfig | None = None,
     turn: TurnConfig | None = None,
+    on_map: Callable[[Any, EgoMap], None] | None = None,
 ) -> EpisodeResult:
     """`route`: steer the planner through waypoints on the robot's own map (`EgoMap`);
     `recovery` (with `route`): follow that route for a while when the robot stalls;
@@ -83,7 +84,8 @@ def run_pointnav(
 
     `on_plan(world, obs, result, tick)`, called after every plan (diagnostics and data
     collection): may record what it likes, return the (H, 3) trajectory to execute instead of τ*,
-    or end the episode (`world.stop()`). `world_settings`: a `WorldSettings` other than the default (e.g. for training data)."""
+    or end the episode (`world.stop()`). `on_map(world, egomap)` (with `route`): called after
+    every own-map update (data collection); may end the episode. `world_settings`: a `WorldSettings` other than the default (e.g. for training data)."""
     from sparkd.models.obs import MotionHistory
     from sparkd.sim.controllers import make_controller
     from sparkd.sim.robot import world_to_robot
@@ -114,6 +116,10 @@ def run_pointnav(
                 wp = world.goal
                 if egomap is not None:
                     egomap.update(obs.depth, world.pose, world.time)
+                    if on_map is not None:
+                        on_map(world, egomap)
+                        if world.done:  # the hook ended the episode
+                            break
                     wp = egomap.waypoint(world.pose)
                     g = world_to_robot(world.pose, wp)
                 prev_depth, ego = history.previous(world.time, world.pose)
