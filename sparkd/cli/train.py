@@ -1,5 +1,5 @@
-"""`sparkd train {data,planner,critic,vlm,bridge,distill,detector,room_net,all}`: reproduce the
-shipped checkpoints.
+"""`sparkd train {data,planner,critic,vlm,bridge,distill,detector,room_net,layout_prior,all}`:
+reproduce the shipped checkpoints.
 
 Data comes only from the train split (`data`; the detector and room_net stages render their own
 frames of train scenes, and check themselves on val scenes); checkpoints are written to `--out` (default: the shipped
@@ -17,7 +17,10 @@ from typing import Any
 
 log = logging.getLogger("sparkd.train")
 
-STAGES = ("data", "planner", "critic", "vlm", "bridge", "distill", "detector", "room_net", "all")
+STAGES = (
+    "data", "planner", "critic", "vlm", "bridge", "distill", "detector", "room_net",
+    "layout_prior", "all",
+)  # fmt: skip
 DEFAULT_STEPS = {
     "planner": 600,
     "critic": 1200,
@@ -27,6 +30,7 @@ DEFAULT_STEPS = {
     "distill": 3000,
     "detector": 1000,
     "room_net": 2000,
+    "layout_prior": 2000,
 }
 DEFAULT_EPISODES = {"pointnav": 150, "vln": 250}
 # detector stage: frames of the scenes of train VLN episodes 0..scenes-1, `poses` each; held out:
@@ -43,6 +47,10 @@ DETECTOR_DATA_SEED = 17  # the recipe's frames (+ --seed)
 DEFAULT_ROOM = {"scenes": 200, "poses": 60, "held": 20}
 ROOM_HELD_OFFSET = 9600
 ROOM_HELD_POSES = 40
+# layout_prior stage: s1's own maps on train PointNav episodes from LAYOUT_OFFSET, one record
+# every LAYOUT_EVERY plans (~10 s an episode here); the last tenth of the episodes is held out
+LAYOUT_OFFSET = 1000
+LAYOUT_EVERY = 30
 
 
 def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -160,6 +168,19 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         help=f"room_net stage: val scenes (of val episodes {ROOM_HELD_OFFSET}..) for the held-out "
         f"block accuracy in train.json, {ROOM_HELD_POSES} frames each (default {r['held']}; 0: none)",
     )
+    p.add_argument(
+        "--layout-episodes",
+        type=int,
+        default=100,
+        help=f"layout_prior stage: train PointNav episodes {LAYOUT_OFFSET}.. whose own maps it "
+        "learns from (default 100, ~10 s each here; cached in --data-dir)",
+    )
+    p.add_argument(
+        "--layout-plans",
+        type=int,
+        default=None,
+        help="layout_prior stage: cut each episode after this many plans (default: run it out)",
+    )
     p.set_defaults(func=run)
 
 
@@ -210,6 +231,13 @@ def run(args: argparse.Namespace) -> int:
     stages = every if args.stage == "all" else [args.stage]
     if "detector" in stages:
         _check_detector_flags(args)
+    if "layout_prior" in stages and (
+        args.layout_episodes < 2 or (args.layout_plans is not None and args.layout_plans < 1)
+    ):
+        raise SystemExit(
+            f"--layout-episodes ({args.layout_episodes}) must be >= 2 and --layout-plans "
+            f"({args.layout_plans}) >= 1"
+        )
     if "room_net" in stages and (args.room_scenes < 1 or args.room_poses < 1 or args.room_held < 0):
         raise SystemExit(
             f"--room-scenes ({args.room_scenes}) and --room-poses ({args.room_poses}) must be "
@@ -261,6 +289,8 @@ def _run_stage(stage: str, args: argparse.Namespace, root: Path, ddir: Path) -> 
         return _detector(args, root, ddir)
     if stage == "room_net":
         return _room_net(args, root, ddir)
+    if stage == "layout_prior":
+        return _layout_prior(args, root, ddir)
     from sparkd.train.data import load
 
     pn_path, vln_path = ddir / "train_pointnav.npz", ddir / "train_vln.npz"
@@ -588,4 +618,32 @@ def _room_net(args: argparse.Namespace, root: Path, ddir: Path) -> dict[str, Any
     )
     rec.save(str(out), train_meta=meta)
     log.info("room_net saved to %s (held out: %s)", out, meta.get("held_out"))
+    return meta
+
+
+def _layout_prior(args: argparse.Namespace, root: Path, ddir: Path) -> dict[str, Any]:
+    """The layout prior (`sparkd.train.layout_prior`) from scratch on s1's own maps of train
+    episodes (generated once, cached by their arguments), held out: the last tenth of them."""
+    from tqdm import tqdm
+
+    from sparkd.train.common import state_file
+    from sparkd.train.layout_prior import gen_layout_data, train_layout_prior
+
+    n = args.layout_episodes
+    cut = "" if args.layout_plans is None else f"_cut{args.layout_plans}"
+    path = ddir / f"layout_train_{LAYOUT_OFFSET}+{n}_every{LAYOUT_EVERY}{cut}.npz"
+    if path.exists():
+        log.info("layout records: reusing %s (delete it to record them again)", path)
+    else:
+        with tqdm(total=n, desc="layout data[train]", dynamic_ncols=True) as bar:
+            gen_layout_data(
+                path, "train", n, LAYOUT_OFFSET, LAYOUT_EVERY, max_plans=args.layout_plans,
+                progress=lambda done, total: bar.update(done - bar.n),
+            )  # fmt: skip
+    out = root / "layout_prior"
+    meta = train_layout_prior(
+        path, out, steps=_steps(args, "layout_prior"), seed=args.seed,
+        state_path=state_file(out, ddir / "state"), resume=args.resume, progress=True,
+    )  # fmt: skip
+    log.info("layout_prior saved to %s (held out: %s)", out, meta.get("held_out"))
     return meta

@@ -188,3 +188,40 @@ def test_the_route_pays_for_walls_the_prior_predicts(tmp_path: Path) -> None:
     assert direct is not None and np.abs(direct[:, 0]).max() < 0.3  # without it: straight
     # what the robot has seen overrides the prior
     assert (egomap.layout_wall_probability()[egomap.known] == 0).all()
+
+
+def test_the_cli_stage_trains_a_loadable_prior(tmp_path: Path) -> None:
+    import json
+    import subprocess
+    import sys
+
+    from sparkd.models.checkpoint import ASSETS
+
+    root = Path(__file__).resolve().parents[2]
+    shipped = ASSETS / "layout_prior" / "model.safetensors"
+    before = shipped.read_bytes() if shipped.exists() else None
+    out, data = tmp_path / "out", tmp_path / "data"
+    args = ["--layout-episodes", "2", "--layout-plans", "60", "--out", str(out)]
+    args += ["--data-dir", str(data), "--json", "--threads", "1"]
+
+    def train(*more: str) -> subprocess.CompletedProcess[str]:
+        return subprocess.run(
+            [sys.executable, "-m", "sparkd", "train", "layout_prior", *args, *more],
+            cwd=root, capture_output=True, text=True, timeout=300,
+        )  # fmt: skip
+
+    bad = train("--layout-plans", "0")  # stopped before any work
+    assert bad.returncode != 0 and "--layout-plans (0) >= 1" in bad.stderr
+    assert "Traceback" not in bad.stderr and not data.exists()
+    run = train("--steps", "3")
+    assert run.returncode == 0, run.stderr
+    prior = LayoutPrior.load(out / "layout_prior")
+    assert prior.cfg == LayoutNetConfig()
+    meta = json.loads((out / "layout_prior" / "train.json").read_text())
+    assert meta["steps"] == 3 and meta["records"] > 0 and meta["held_out_records"] > 0
+    assert json.loads(run.stdout)["layout_prior"]["steps"] == 3
+    again = train("--steps", "5", "--resume")  # cached records, resumed training state
+    assert again.returncode == 0, again.stderr
+    assert "reusing" in again.stderr and "resumed at step 3" in again.stderr
+    after = shipped.read_bytes() if shipped.exists() else None
+    assert after == before, "--out elsewhere leaves the shipped prior alone"
