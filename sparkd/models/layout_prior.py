@@ -31,7 +31,7 @@ from sparkd.models.checkpoint import load_net, param_count, save_checkpoint, set
 
 @dataclass(frozen=True)
 class LayoutNetConfig:
-    width: tuple[int, ...] = (16, 32, 48, 64)  # channels at scales 1, 1/2, 1/4, 1/8
+    width: tuple[int, ...] = (8, 24, 48, 64)  # channels at scales 1, 1/2, 1/4, 1/8
     factor: int = 2  # own-map cells per prior cell (0.1 m -> 0.2 m)
 
 

@@ -24,6 +24,7 @@ from typing import Any
 import numpy as np
 import torch
 import torch.nn.functional as F
+from scipy import ndimage
 
 from sparkd.models.egomap import EgoMap, EgoMapConfig
 from sparkd.models.layout_prior import LayoutNet, LayoutNetConfig, LayoutPrior, pool_max
@@ -143,14 +144,33 @@ def _dihedral(x: torch.Tensor, k: int) -> torch.Tensor:
     return torch.rot90(x, k & 3, dims=(-2, -1))
 
 
-def decode(records: np.ndarray) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-    """uint8 (B, H, W) records -> input (B, 2, H, W), target (B, H, W), weight (B, H, W)."""
-    r = torch.from_numpy(records.astype(np.int64))
-    occ, known = (r & OCC) > 0, (r & KNOWN) > 0
-    x = torch.stack([occ, known], 1).float()
-    y = ((r & WALL) > 0).float()
-    weight = torch.where(known, KNOWN_WEIGHT, 1.0) * ((r & VALID) > 0).float()
-    return x, y, weight
+def decode(
+    records: np.ndarray, dilate: int = 0, outside_weight: float = 1.0
+) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+    """uint8 (B, H, W) records -> input (B, 2, H, W), target (B, H, W), weight (B, H, W).
+
+    `dilate`: the target is "wall within this many cells" (a band, as the route's inflation
+    will spread it anyway). `outside_weight`: the weight of never-observed cells in the large
+    labelled blobs (outside the building: what survives an opening by 5 x 5 cells, which thin
+    walls do not), so the many easy outside cells do not drown the interior walls."""
+    known = (records & KNOWN) > 0
+    wall = (records & WALL) > 0
+    target = wall
+    if dilate > 0:
+        k = 2 * dilate + 1
+        target = ndimage.binary_dilation(wall, structure=np.ones((1, k, k), bool))
+    weight = np.where(known, KNOWN_WEIGHT, 1.0)
+    if outside_weight != 1.0:
+        outside = ndimage.binary_opening(wall, structure=np.ones((1, 5, 5), bool))
+        weight = np.where(outside & ~known, outside_weight, weight)
+    weight = weight * ((records & VALID) > 0)
+    occ = (records & OCC) > 0
+    x = torch.from_numpy(np.stack([occ, known], 1).astype(np.float32))
+    return (
+        x,
+        torch.from_numpy(target.astype(np.float32)),
+        torch.from_numpy(weight.astype(np.float32)),
+    )
 
 
 def _loss(net: LayoutNet, x: torch.Tensor, y: torch.Tensor, w: torch.Tensor) -> torch.Tensor:
@@ -167,6 +187,9 @@ def train_layout_prior(
     lr: float = 2e-3,
     seed: int = 0,
     cfg: LayoutNetConfig | None = None,
+    crop: int = CROP,
+    dilate: int = 0,
+    outside_weight: float = 1.0,
     held_out: float = 0.1,
     state_path: Path | None = None,
     resume: bool = False,
@@ -191,8 +214,10 @@ def train_layout_prior(
 
     def loss_fn(step: int) -> torch.Tensor:
         idx = rng.choice(train_idx, size=batch)
-        o = rng.integers(0, WINDOW - CROP + 1, size=2)
-        x, y, w = decode(records[idx, o[0] : o[0] + CROP, o[1] : o[1] + CROP])
+        o = rng.integers(0, WINDOW - crop + 1, size=2)
+        x, y, w = decode(
+            records[idx, o[0] : o[0] + crop, o[1] : o[1] + crop], dilate, outside_weight
+        )
         k = int(rng.integers(8))
         return _loss(net, _dihedral(x, k), _dihedral(y, k), _dihedral(w, k))
 
@@ -202,12 +227,12 @@ def train_layout_prior(
         weight_decay=1e-4, progress=progress, desc="layout_prior",
     )  # fmt: skip
     prior = LayoutPrior(net)
-    scores = evaluate_layout_prior(prior, records[test_idx]) if len(test_idx) else {}
+    scores = evaluate_layout_prior(prior, records[test_idx], dilate) if len(test_idx) else {}
     meta = metadata(
         model="layout_prior", data=[str(p) for p in paths], records=len(records),
         train_records=len(train_idx), held_out_records=len(test_idx), steps=steps,
-        batch=batch, lr=lr, seed=seed, final_loss=final, train_s=round(time.monotonic() - t0, 1),
-        params=prior.n_params, held_out=scores,
+        batch=batch, crop=crop, dilate=dilate, outside_weight=outside_weight, lr=lr, seed=seed, final_loss=final,
+        train_s=round(time.monotonic() - t0, 1), params=prior.n_params, held_out=scores,
     )  # fmt: skip
     prior.save(out, meta)
     return meta
@@ -232,10 +257,13 @@ def _auc(score: np.ndarray, positive: np.ndarray) -> float:
 
 
 @torch.no_grad()
-def evaluate_layout_prior(prior: LayoutPrior, records: np.ndarray) -> dict[str, float]:
+def evaluate_layout_prior(
+    prior: LayoutPrior, records: np.ndarray, dilate: int = 0
+) -> dict[str, float]:
     """On records (B, WINDOW, WINDOW): never-observed cells' mean BCE for the prior and for a
-    constant (the cells' wall rate), their wall rate, and the ROC AUC of the probability."""
-    x, y, w = decode(records)
+    constant (the cells' wall rate), their wall rate, and the ROC AUC of the probability;
+    `dilate` as the prior was trained (`decode`)."""
+    x, y, w = decode(records, dilate)
     unknown = (x[:, 1] == 0) & (w > 0)
     probs = []
     for i in range(0, len(x), 32):

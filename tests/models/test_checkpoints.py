@@ -9,7 +9,9 @@ import pytest
 
 from sparkd.models.checkpoint import ASSETS
 
-ALL = ("planner", "planner_fast", "critic", "vlm", "bridge", "bridge_meanpool")
+ALL = (
+    "planner", "planner_fast", "critic", "vlm", "bridge", "bridge_meanpool", "layout_prior",
+)  # fmt: skip
 
 
 def shipped(name: str) -> bool:

@@ -225,3 +225,17 @@ def test_the_cli_stage_trains_a_loadable_prior(tmp_path: Path) -> None:
     assert "reusing" in again.stderr and "resumed at step 3" in again.stderr
     after = shipped.read_bytes() if shipped.exists() else None
     assert after == before, "--out elsewhere leaves the shipped prior alone"
+
+
+def test_the_shipped_prior_reads_unseen_walls_on_val_maps(tmp_path: Path) -> None:
+    """Held out: the own maps of two VAL episodes (training saw only train scenes). The shipped
+    prior must rank the never-observed wall cells above the open ones and beat the constant
+    guess of their wall rate."""
+    from sparkd.models.checkpoint import ASSETS
+
+    assert (ASSETS / "layout_prior" / "model.safetensors").exists(), "no shipped layout prior"
+    prior = LayoutPrior.load()
+    path = gen_layout_data(tmp_path / "val.npz", "val", episodes=3, every=10, max_plans=80)
+    scores = evaluate_layout_prior(prior, load_arrays(path)["records"])
+    assert scores["auc"] > 0.8, scores
+    assert scores["bce"] < 0.8 * scores["bce_constant"], scores

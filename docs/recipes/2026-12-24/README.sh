@@ -15,11 +15,12 @@ $py docs/recipes/2026-12-14/paired_test.py s1=docs/results/f3_val/2026-12-23c/va
 # 01:00 UTC read: outside 57.5 % [48.3, 66.7] (s1 55.0, walls 71.7); out − s1 +2.5 [−2.5, +7.5];
 # walls − out +14.2 [+6.7, +21.7]. The extent is worth little; the interior walls are the bound.
 
-# Layout-prior data: the shipped s1 (fast planner, no prior) on TRAIN PointNav episodes, its own
-# map recorded every 30 plans (`sparkd.train.layout_prior.gen_layout_data`), chunks of 25
-# episodes, two processes (offsets 1000, 1050, ... and 1025, 1075, ...), stopped by hand.
+# Layout-prior data (00:44–01:19 UTC): the shipped s1 (fast planner, no prior) on TRAIN PointNav
+# episodes, its own map recorded every 30 plans (`sparkd.train.layout_prior.gen_layout_data`),
+# in chunks of 25 episodes on two processes, stopped by hand at 01:19. The chunks that finished:
+# 12 x 25 = 300 train episodes, 1870 records (294 episodes gave at least one).
 D=data/layout; mkdir -p $D
-for off in $(seq 1000 25 1275); do
+for off in 1000 1025 1050 1075 1100 1150 1200 1250 1300 1350 1400 1450; do
   $py -c "import torch; torch.set_num_threads(1)
 from sparkd.train.layout_prior import gen_layout_data
 gen_layout_data('$D/train_$off.npz', 'train', 25, $off, 30)"
@@ -34,3 +35,55 @@ done
 # default, reported whatever it says. Otherwise it stays off and no test seeds are used for it.
 $py docs/recipes/2026-12-24/pn_layout.py 120 8180 $V/val_8180_base.json val
 $py docs/recipes/2026-12-24/pn_layout.py 120 8300 $V/val_8300_base.json val
+
+# The prior (01:19 UTC): LayoutNet width (8, 24, 48, 64) (243 721 parameters), 2000 steps x 32
+# crops of 80 x 80 cells (16 m), AdamW 3e-3, warm-up + cosine, one thread; the last tenth of the
+# episodes (by seed) held out. The config was fixed before training, by speed only.
+$py -c "import torch, glob, json; torch.set_num_threads(1)
+from pathlib import Path
+from sparkd.train.layout_prior import train_layout_prior
+m = train_layout_prior(sorted(glob.glob('$D/train_*.npz')), 'sparkd/assets/layout_prior', steps=2000,
+    batch=32, lr=3e-3, crop=80, state_path=Path('$D/prior.state.safetensors'), progress=True)
+print(json.dumps(m))"
+# held-out maps for the prior's own scores (a report, nothing chosen on it): 20 VAL PointNav
+# episodes 9800..9819 (fresh), recorded the same way
+$py -c "import torch; torch.set_num_threads(1)
+from sparkd.train.layout_prior import gen_layout_data
+gen_layout_data('$D/val_9800.npz', 'val', 20, 9800, 30)"
+$py -c "import json
+from sparkd.models.layout_prior import LayoutPrior
+from sparkd.train.common import load_arrays
+from sparkd.train.layout_prior import evaluate_layout_prior
+print(json.dumps(evaluate_layout_prior(LayoutPrior.load(), load_arrays('$D/val_9800.npz')['records'])))"
+
+# The declared comparison (rule above): the prior arm on the same 240 val episodes
+$py docs/recipes/2026-12-24/pn_layout.py 120 8180 $V/val_8180_layout10.json val layout=10
+$py docs/recipes/2026-12-24/pn_layout.py 120 8300 $V/val_8300_layout10.json val layout=10
+$py docs/recipes/2026-12-14/paired_test.py base=$V/val_8180_base.json,$V/val_8300_base.json \
+  layout=$V/val_8180_layout10.json,$V/val_8300_layout10.json --pairs layout-base
+# 01:55 UTC read: base 67.9 % [62.1, 73.8], Col 17.9; layout 67.9 % [61.7, 73.8], Col 16.7;
+# ΔSR +0.0 [−5.8, +5.8], ΔCol −1.2 [−5.8, +2.9] (per block: 8180 64.2 → 67.5, 8300 71.7 → 68.3).
+# The rule is not met (neither CI excludes 0): the prior stays off (opt-in), no test shot for it.
+# Its pictures (held-out val maps) show why: it has learned the building's extent, which the bound
+# of 00:42 says is worth +2.5, and draws the interior walls only faintly.
+
+# A second prior, declared at 01:55 UTC before it is trained: the same data and net, trained so
+# the interior walls count: the target is "wall within one 0.2 m cell" (dilate=1) and the
+# never-observed cells outside the building (the label's blobs that survive a 5 x 5 opening)
+# weigh 0.3 instead of 1. Rule, the same as above, on FRESH val PointNav 8420..8659 (240 paired;
+# PointNav val then used through 8659), layout_cost = 10: ΔSR >= 0, ΔCol <= 0 and the 95 % paired
+# CI of ΔSR or ΔCol excludes 0 in the better direction. Only then the new default and one test
+# shot on 200000..200199, reported whatever it says. Block 8180..8419 is not used again for it.
+$py -c "import torch, glob, json; torch.set_num_threads(1)
+from pathlib import Path
+from sparkd.train.layout_prior import train_layout_prior
+m = train_layout_prior(sorted(glob.glob('$D/train_*.npz')), '$D/prior_b', steps=2000, batch=32,
+    lr=3e-3, crop=80, dilate=1, outside_weight=0.3, state_path=Path('$D/prior_b.state.safetensors'),
+    progress=True)
+print(json.dumps(m))"
+$py docs/recipes/2026-12-24/pn_layout.py 120 8420 $V/val_8420_base.json val
+$py docs/recipes/2026-12-24/pn_layout.py 120 8540 $V/val_8540_base.json val
+$py docs/recipes/2026-12-24/pn_layout.py 120 8420 $V/val_8420_layoutb.json val layout=10 ckpt=$D/prior_b
+$py docs/recipes/2026-12-24/pn_layout.py 120 8540 $V/val_8540_layoutb.json val layout=10 ckpt=$D/prior_b
+$py docs/recipes/2026-12-14/paired_test.py base=$V/val_8420_base.json,$V/val_8540_base.json \
+  layoutb=$V/val_8420_layoutb.json,$V/val_8540_layoutb.json --pairs layoutb-base
