@@ -29,6 +29,8 @@ planner:
   route: true           # PointNav: steer toward a waypoint on the robot's own-map route
   recovery: true        # with route: follow that route for a while when the robot stalls
   turn: false           # with route: turn in place while the route's waypoint lies behind
+  layout_cost: 0.0      # with route: learned layout prior's cost per metre through unseen walls (0 = off)
+  layout_checkpoint: null  # layout prior folder (null = the shipped layout_prior)
   slot_turn: false      # slot goals: turn in place while the slots' intent is back / sharp (seek)
   intent_checkpoint: null  # intent probe folder (null = shipped intent_label, for bridge_label)
   variant: fast         # shipped planner: fast (vector field distilled to width 64) | wide (128)

@@ -126,6 +126,11 @@ class PlannerSettings(Section):
     route: bool = True  # point goals: plan along a route on the robot's own map (EgoMap)
     recovery: bool = True  # with route: follow the route for a while when the robot stalls
     turn: bool = False  # with route: turn in place while the route's waypoint lies behind
+    # with route: the learned layout prior's cost (`EgoMapConfig.layout_cost`; 0 = off): a
+    # never-observed cell the prior calls wall costs 1 + layout_cost * P per metre to cross;
+    # `layout_checkpoint` None = the shipped `layout_prior`
+    layout_cost: float = Field(default=0.0, ge=0)
+    layout_checkpoint: Path | None = None
     # slot goals: turn in place while the slots' intent (`sparkd.models.intent`) is "back" or
     # "sharp left / right"; the probe reads one bridge's slots (`intent_checkpoint`, None = the
     # shipped `intent_label`, which reads the seek front-end's `bridge_label`)
@@ -144,7 +149,7 @@ class PlannerSettings(Section):
     checkpoint: Path | None = None  # a planner checkpoint folder; None = the shipped `variant`
     critic_checkpoint: Path | None = None  # a safety critic checkpoint folder; None = shipped
 
-    @field_validator("checkpoint", "critic_checkpoint", "intent_checkpoint")
+    @field_validator("checkpoint", "critic_checkpoint", "intent_checkpoint", "layout_checkpoint")
     @classmethod
     def _checkpoint(cls, value: Path | None) -> Path | None:
         if value is not None and not (Path(value) / "model.safetensors").is_file():

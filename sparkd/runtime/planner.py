@@ -156,6 +156,8 @@ class PlannerOptions:
     route: bool = True
     recovery: bool = True
     turn: bool = False
+    layout_cost: float = 0.0  # the own map's learned layout prior (0 = off)
+    layout_checkpoint: str | None = None  # None = the shipped layout_prior
     slot_turn: bool = False
     intent_checkpoint: str | None = None  # None = the shipped intent_label
     variant: str = "fast"  # the shipped planner: "fast" or "wide" ("default": wide's old name)
@@ -214,7 +216,15 @@ def main(comp: Component) -> None:
     obs_feed = ObsFeed(comp)
     # the robot's own map for the point-goal route (per episode), with the camera's field of view
     fov = float(dict(comp.cfg.get("sim", {})).get("fov_deg", 90.0))
-    egomap = EgoMap(EgoMapConfig(fov_deg=fov))
+    egomap = EgoMap(
+        EgoMapConfig(
+            fov_deg=fov,
+            layout_cost=float(opts.layout_cost),
+            layout_checkpoint=None
+            if opts.layout_checkpoint is None
+            else str(opts.layout_checkpoint),
+        )
+    )
     stall = StallRecovery()  # per episode with the map
     shim = RouteTurn()  # per episode with the map
     slot_shim = (

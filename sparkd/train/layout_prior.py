@@ -262,7 +262,9 @@ def evaluate_layout_prior(
 ) -> dict[str, float]:
     """On records (B, WINDOW, WINDOW): never-observed cells' mean BCE for the prior and for a
     constant (the cells' wall rate), their wall rate, and the ROC AUC of the probability;
-    `dilate` as the prior was trained (`decode`)."""
+    `interior_auc`: the AUC over the never-observed cells inside the building only (interior
+    walls against floor; outside = the label's blobs that survive a 5 x 5 opening). `dilate` as
+    the prior was trained (`decode`)."""
     x, y, w = decode(records, dilate)
     unknown = (x[:, 1] == 0) & (w > 0)
     probs = []
@@ -270,6 +272,8 @@ def evaluate_layout_prior(
         probs.append(torch.sigmoid(prior.net(x[i : i + 32])))
     p = torch.cat(probs)[unknown].numpy().astype(np.float64)
     t = y[unknown].numpy() > 0
+    outside = ndimage.binary_opening((records & WALL) > 0, structure=np.ones((1, 5, 5), bool))
+    inside = ~torch.from_numpy(outside)[unknown].numpy()
     rate = float(t.mean()) if len(t) else float("nan")
     eps = 1e-6
     bce = -np.mean(t * np.log(p + eps) + (~t) * np.log(1 - p + eps))
@@ -281,4 +285,5 @@ def evaluate_layout_prior(
         "bce": round(float(bce), 4),
         "bce_constant": round(float(base), 4),
         "auc": round(_auc(p[sub], t[sub]), 4),
+        "interior_auc": round(_auc(p[inside][:200_000], t[inside][:200_000]), 4),
     }

@@ -87,3 +87,14 @@ $py docs/recipes/2026-12-24/pn_layout.py 120 8420 $V/val_8420_layoutb.json val l
 $py docs/recipes/2026-12-24/pn_layout.py 120 8540 $V/val_8540_layoutb.json val layout=10 ckpt=$D/prior_b
 $py docs/recipes/2026-12-14/paired_test.py base=$V/val_8420_base.json,$V/val_8540_base.json \
   layoutb=$V/val_8420_layoutb.json,$V/val_8540_layoutb.json --pairs layoutb-base
+# 02:16 UTC, scores on the held-out val maps (a report): never-observed cells, and inside the
+# building only (`interior_auc`: interior walls against floor)
+$py -c "import json
+from sparkd.models.layout_prior import LayoutPrior
+from sparkd.train.common import load_arrays
+from sparkd.train.layout_prior import evaluate_layout_prior
+r = load_arrays('$D/val_9800.npz')['records']
+print('a', json.dumps(evaluate_layout_prior(LayoutPrior.load(), r, 0)))
+print('b', json.dumps(evaluate_layout_prior(LayoutPrior.load('$D/prior_b'), r, 0)))"
+# a: bce 0.321 (constant 0.610), auc 0.919, interior_auc 0.610; b: bce 0.345, auc 0.913,
+# interior_auc 0.730 (against its own dilated target: bce 0.342 vs 0.576, auc 0.916)
