@@ -98,3 +98,9 @@ print('a', json.dumps(evaluate_layout_prior(LayoutPrior.load(), r, 0)))
 print('b', json.dumps(evaluate_layout_prior(LayoutPrior.load('$D/prior_b'), r, 0)))"
 # a: bce 0.321 (constant 0.610), auc 0.919, interior_auc 0.610; b: bce 0.345, auc 0.913,
 # interior_auc 0.730 (against its own dilated target: bce 0.342 vs 0.576, auc 0.916)
+# 02:31 UTC read (the second prior, 240 paired): base 66.7 % [60.4, 72.5], Col 19.2; prior b
+# 64.2 % [57.9, 70.4], Col 20.8; ΔSR −2.5 [−8.8, +3.3], ΔCol +1.7 [−3.3, +6.7] (8420: 65.8 →
+# 61.7, 8540: 67.5 → 66.7). The rule is not met: it stays off, no test shot. Ends (stop /
+# timeout / contact), base → prior: first block 159/38/43 → 161/39/40, second 158/36/46 →
+# 153/37/50. Neither prior changes the timeouts, the exploration failures it was built for.
+# PointNav val is now used through 8659 (fresh from 8660); 9800..9819 hold the prior's val maps.
