@@ -35,7 +35,7 @@ log = logging.getLogger(__name__)
 
 ALLOWED_SPLITS = ("train", "val")  # never the test split
 WINDOW = 128  # prior cells per side of a record (25.6 m)
-CROP = 96  # prior cells per side of a training crop
+CROP = 80  # prior cells per side of a training crop (16 m)
 KNOWN_WEIGHT = 0.2
 OCC, KNOWN, WALL, VALID = 1, 2, 4, 8  # bits of a record cell
 
@@ -184,7 +184,7 @@ def train_layout_prior(
     out: str | Path,
     steps: int = 3000,
     batch: int = 32,
-    lr: float = 2e-3,
+    lr: float = 3e-3,
     seed: int = 0,
     cfg: LayoutNetConfig | None = None,
     crop: int = CROP,

@@ -104,3 +104,14 @@ print('b', json.dumps(evaluate_layout_prior(LayoutPrior.load('$D/prior_b'), r, 0
 # timeout / contact), base → prior: first block 159/38/43 → 161/39/40, second 158/36/46 →
 # 153/37/50. Neither prior changes the timeouts, the exploration failures it was built for.
 # PointNav val is now used through 8659 (fresh from 8660); 9800..9819 hold the prior's val maps.
+
+# 02:32 UTC, a bound (a diagnostic; nothing is chosen on it): a PERFECT layout prior through the
+# same route cost (layout_cost 10, p = 0.9 on the true walls and outside, 0 elsewhere), on the
+# block of the walls bound (val 8060..8179, 120, the same episodes). doors=open: it knows the
+# doors; doors=closed: it knows every wall line but not where its door is, the most a prior of the
+# layout's rules could know.
+$py docs/recipes/2026-12-24/pn_oracle_prior.py 120 8060 $V/val_8060_oracle_doors_open.json doors=open
+$py docs/recipes/2026-12-24/pn_oracle_prior.py 120 8060 $V/val_8060_oracle_doors_closed.json doors=closed
+$py docs/recipes/2026-12-14/paired_test.py s1=docs/results/f3_val/2026-12-23c/val_8060_s1.json \
+  open=$V/val_8060_oracle_doors_open.json closed=$V/val_8060_oracle_doors_closed.json \
+  --pairs open-s1 closed-s1 open-closed
