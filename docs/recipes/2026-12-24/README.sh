@@ -115,3 +115,15 @@ $py docs/recipes/2026-12-24/pn_oracle_prior.py 120 8060 $V/val_8060_oracle_doors
 $py docs/recipes/2026-12-14/paired_test.py s1=docs/results/f3_val/2026-12-23c/val_8060_s1.json \
   open=$V/val_8060_oracle_doors_open.json closed=$V/val_8060_oracle_doors_closed.json \
   --pairs open-s1 closed-s1 open-closed
+# 02:44 UTC read: s1 55.0 %; open 59.2 % [50.0, 68.3], Col 23.3; closed 63.3 % [54.2, 71.7],
+# Col 25.0. open − s1 +4.2 [−5.0, +12.5]; closed − s1 +8.3 [+0.8, +15.9]; open − closed −4.2
+# [−12.5, +4.2]. Ends (stop/timeout/contact): s1 66/21/33, open 68/24/28, closed 75/15/30.
+# Through this cost even a perfect prior wins a third to a half of the hard walls bound (+16.7):
+# at cost 10 a wall band (~0.7 m with the inflation) costs ~7 m, so a door farther than that
+# loses to crossing an unseen wall.
+
+# 02:45 UTC, two more diagnostics (nothing is chosen on them; the cost stays a declared
+# parameter): the perfect prior (doors open) at cost 50, same block; and the first learned prior
+# at cost 50 on val 8180..8299, a second look at a block already used for it (not a decision).
+$py docs/recipes/2026-12-24/pn_oracle_prior.py 120 8060 $V/val_8060_oracle_doors_open_c50.json doors=open cost=50
+$py docs/recipes/2026-12-24/pn_layout.py 120 8180 $V/val_8180_layout50.json val layout=50
