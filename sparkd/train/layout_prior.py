@@ -40,8 +40,11 @@ KNOWN_WEIGHT = 0.2
 OCC, KNOWN, WALL, VALID = 1, 2, 4, 8  # bits of a record cell
 
 
-def wall_label(scene: Any, egomap: EgoMap) -> np.ndarray:
-    """bool (H, W) over the own map's cells: wall or structure of the scene, or outside it."""
+def wall_label(
+    scene: Any, egomap: EgoMap, extra: Sequence[tuple[float, float, float, float]] = ()
+) -> np.ndarray:
+    """bool (H, W) over the own map's cells: wall or structure of the scene (and the `extra`
+    boxes xmin, ymin, xmax, ymax), or outside it."""
     h, w = egomap.kept.shape
     res = egomap.cfg.resolution
     rows, cols = np.mgrid[0:h, 0:w]
@@ -51,7 +54,7 @@ def wall_label(scene: Any, egomap: EgoMap) -> np.ndarray:
     inside = (rc[..., 0] >= 0) & (rc[..., 0] < sh) & (rc[..., 1] >= 0) & (rc[..., 1] < sw)
     rc = np.clip(rc, 0, [sh - 1, sw - 1])
     boxes = [(b.xmin, b.ymin, b.xmax, b.ymax) for b in scene.boxes if b.blocking and b.obj == -1]
-    walls = rasterize_boxes(scene.shape, scene.resolution, boxes)
+    walls = rasterize_boxes(scene.shape, scene.resolution, [*boxes, *extra])
     return ~inside | walls[rc[..., 0], rc[..., 1]]  # type: ignore[no-any-return]
 
 

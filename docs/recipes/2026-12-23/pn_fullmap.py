@@ -1,4 +1,4 @@
-"""python docs/recipes/2026-12-23/pn_fullmap.py N OFFSET OUT [variant=fast] [part=walls]
+"""python docs/recipes/2026-12-23/pn_fullmap.py N OFFSET OUT [variant=fast] [part=walls|outside]
 
 A privileged bound, not a method: the shipped `s1` (as pn_paced.py without paced=) whose own map
 starts with the scene's true static occupancy (walls and furniture, in the kept layer at the
@@ -7,6 +7,8 @@ the planner and critic still see only the camera. Paired with pn_paced.py's base
 val episodes, it bounds what any mapping or exploration improvement could win for s1. variant=fast:
 the fast planner (the shipped default since 2026-12-23) in place of the wide one. part=walls: the
 map starts with the walls and the building's structure only (`Box.obj == -1`), not the furniture.
+part=outside (added 2026-12-24): only the cells outside the scene's grid (the building's extent),
+no wall or furniture inside it.
 """
 
 import json
@@ -50,6 +52,8 @@ def reset(self, start_xy, goal_xy):  # type: ignore[no-untyped-def]
         boxes = [(b.xmin, b.ymin, b.xmax, b.ymax) for b in scene.boxes if b.blocking and b.obj == -1]
         grid = rasterize_boxes(scene.shape, scene.resolution, boxes)
     occ = ~inside | grid[rc[..., 0], rc[..., 1]]
+    if opt.get("part") == "outside":
+        occ = ~inside
     self._kept[occ] = self.cfg.clamp[1]
 
 

@@ -7,7 +7,7 @@ V=docs/results/f3_val/2026-12-24; mkdir -p $V
 # 00:42 UTC, a bound (a diagnostic; nothing is chosen on it): how much of the walls bound of
 # 2026-12-23c (+16.7 on val 8060..8179) is only the building's extent? s1's own map starts with
 # the cells outside the scene marked occupied, nothing inside.
-$py docs/recipes/2026-12-24/pn_fullmap.py 120 8060 $V/val_8060_s1_outside.json variant=fast part=outside
+$py docs/recipes/2026-12-23/pn_fullmap.py 120 8060 $V/val_8060_s1_outside.json variant=fast part=outside
 $py docs/recipes/2026-12-14/paired_test.py s1=docs/results/f3_val/2026-12-23c/val_8060_s1.json \
   out=$V/val_8060_s1_outside.json \
   walls=docs/results/f3_val/2026-12-23c/val_8060_s1_walls_a.json,docs/results/f3_val/2026-12-23c/val_8060_s1_walls_b.json \

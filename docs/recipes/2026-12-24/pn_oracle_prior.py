@@ -21,9 +21,9 @@ from sparkd.models.egomap import EgoMap, EgoMapConfig
 from sparkd.models.planner import FlowPlanner
 from sparkd.models.recovery import RecoveryConfig
 from sparkd.sim.episodes import make_episodes
-from sparkd.sim.grid import rasterize_boxes
 from sparkd.sim.world import World
 from sparkd.train.evaluate import episode_line, run_pointnav, save_rows
+from sparkd.train.layout_prior import wall_label
 
 torch.set_num_threads(1)
 n, off, out = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
@@ -50,23 +50,14 @@ class Oracle:
 def reset(self, start_xy, goal_xy):  # type: ignore[no-untyped-def]
     reset_orig(self, start_xy, goal_xy)
     scene = last["scene"]
-    h, w = self._kept.shape
-    rows, cols = np.mgrid[0:h, 0:w]
-    xy = self._origin + (np.stack([cols, rows], -1) + 0.5) * self.cfg.resolution
-    rc = scene.world_to_cell(xy)
-    sh, sw = scene.shape
-    inside = (rc[..., 0] >= 0) & (rc[..., 0] < sh) & (rc[..., 1] >= 0) & (rc[..., 1] < sw)
-    rc = np.clip(rc, 0, [sh - 1, sw - 1])
-    boxes = [(b.xmin, b.ymin, b.xmax, b.ymax) for b in scene.boxes if b.blocking and b.obj == -1]
+    gaps = []
     if doors == "closed":
         for d in scene.doors:
             if d.axis == "x":
-                boxes.append((d.lo, d.at - 0.05, d.hi, d.at + 0.05))
+                gaps.append((d.lo, d.at - 0.05, d.hi, d.at + 0.05))
             else:
-                boxes.append((d.at - 0.05, d.lo, d.at + 0.05, d.hi))
-    walls = rasterize_boxes(scene.shape, scene.resolution, boxes)
-    label = ~inside | walls[rc[..., 0], rc[..., 1]]
-    self._prior = Oracle((p_wall * label).astype(np.float32))
+                gaps.append((d.at - 0.05, d.lo, d.at + 0.05, d.hi))
+    self._prior = Oracle((p_wall * wall_label(scene, self, gaps)).astype(np.float32))
 
 
 World.__init__ = init  # type: ignore[method-assign]
