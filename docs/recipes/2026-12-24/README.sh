@@ -127,3 +127,10 @@ $py docs/recipes/2026-12-14/paired_test.py s1=docs/results/f3_val/2026-12-23c/va
 # at cost 50 on val 8180..8299, a second look at a block already used for it (not a decision).
 $py docs/recipes/2026-12-24/pn_oracle_prior.py 120 8060 $V/val_8060_oracle_doors_open_c50.json doors=open cost=50
 $py docs/recipes/2026-12-24/pn_layout.py 120 8180 $V/val_8180_layout50.json val layout=50
+# 03:07 UTC read: perfect prior, doors open, cost 50: 60.8 %, Col 21.7 (stop/timeout/contact
+# 71/23/26); − s1 +5.8 [−2.5, +14.2], − cost 10 +1.7 [−3.3, +6.7]. The learned first prior at cost
+# 50 on 8180..8299: 65.0 % (base 64.2, cost 10 67.5), Col 20.8 (base 16.7); − base +0.8 [−8.3,
+# +9.2], ΔCol +4.2 [−1.7, +10.0]; timeouts 25 → 17, contacts 20 → 25. A cost that acts like a
+# wall does not reach the hard walls bound even with the true walls (+5.8 against +16.7), and
+# the timeouts of the perfect soft prior stay at the shipped level (23 vs 21): the hard map acts
+# through more than the route's cost (not yet separated).
