@@ -241,6 +241,7 @@ def main(comp: Component) -> None:
         "obs_barrier_timeouts": float(obs_feed.timeouts),
         "route_searches": float(egomap.replans),
         "route_unreachable": float(egomap.unreachable),
+        "route_layout_cost": float(egomap.cfg.layout_cost),  # the layout prior's cost (0: off)
         "stall_recoveries": float(stall.triggered),
         "stall_recoveries_refused": float(stall.refused),
         "route_turns": float(shim.turns),
