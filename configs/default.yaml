@@ -31,6 +31,9 @@ planner:
   turn: false           # with route: turn in place while the route's waypoint lies behind
   layout_cost: 0.0      # with route: learned layout prior's cost per metre through unseen walls (0 = off)
   layout_checkpoint: null  # layout prior folder (null = the shipped layout_prior)
+  layout_block_p: null  # with route: never-observed cells the prior calls wall (P >= this) block the route while a way round exists (null = off)
+  layout_source: learned  # the layout prior: learned (layout_checkpoint) or wall_lines (seen walls go on straight through the unseen)
+  wall_lines_m: 8.0     # wall_lines: how far a seen wall is taken to go on (m)
   slot_turn: false      # slot goals: turn in place while the slots' intent is back / sharp (seek)
   intent_checkpoint: null  # intent probe folder (null = shipped intent_label, for bridge_label)
   variant: fast         # shipped planner: fast (vector field distilled to width 64) | wide (128)

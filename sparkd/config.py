@@ -131,6 +131,13 @@ class PlannerSettings(Section):
     # `layout_checkpoint` None = the shipped `layout_prior`
     layout_cost: float = Field(default=0.0, ge=0)
     layout_checkpoint: Path | None = None
+    # with route: the layout prior as obstacles (`EgoMapConfig.layout_block_p`; null = off):
+    # never-observed cells with P >= this block the route while a way round them exists
+    layout_block_p: float | None = Field(default=None, gt=0, le=1)
+    # the prior: "learned" (`layout_checkpoint`) or "wall_lines" (seen wall-high straight runs
+    # go on through the unseen, up to `wall_lines_m`; `EgoMapConfig.layout_source`)
+    layout_source: Literal["learned", "wall_lines"] = "learned"
+    wall_lines_m: float = Field(default=8.0, gt=0)
     # slot goals: turn in place while the slots' intent (`sparkd.models.intent`) is "back" or
     # "sharp left / right"; the probe reads one bridge's slots (`intent_checkpoint`, None = the
     # shipped `intent_label`, which reads the seek front-end's `bridge_label`)

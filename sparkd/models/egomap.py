@@ -76,7 +76,24 @@ class EgoMapConfig:
     # per metre to cross instead of 1, so the route prefers ways seen or expected open and still
     # crosses a predicted wall where it knows no other way
     layout_cost: float = 0.0
+    # the same prior as obstacles (None = off): a never-observed cell the prior calls wall with
+    # p >= layout_block_p blocks the route when a way round it exists, through both layers and
+    # then the kept one; only when the prior leaves no way is the route searched without it. A
+    # cost alone would always find a way (through a predicted wall or round the building's
+    # outside) and never reach the people fallback
+    layout_block_p: float | None = None
     layout_checkpoint: str | None = None  # None: the shipped prior
+    # where the route's layout prior comes from: "learned" (the net above) or "wall_lines", a
+    # rule for floor plans of full-span straight walls: a straight run at least
+    # `wall_prior_min_m` long of wall-high cells (seen reaching `wall_top_m`: walls, not furniture
+    # or people) is taken to go on along its axis through never-observed cells, until a cell the
+    # robot has observed or `wall_lines_m` (p = WALL_LINE_P on those cells, 0 elsewhere)
+    layout_source: str = "learned"
+    wall_lines_m: float = 8.0
+
+
+LAYOUT_SOURCES = ("learned", "wall_lines")
+WALL_LINE_P = 0.9
 
 
 @functools.lru_cache(maxsize=4)
@@ -91,10 +108,14 @@ class EgoMap:
 
     def __init__(self, cfg: EgoMapConfig | None = None) -> None:
         self.cfg = cfg or EgoMapConfig()
-        self._prior = (
-            _layout_prior(self.cfg.layout_checkpoint) if self.cfg.layout_cost > 0 else None
-        )
+        c = self.cfg
+        if c.layout_source not in LAYOUT_SOURCES:
+            raise ValueError(f"layout_source {c.layout_source!r}: expected one of {LAYOUT_SOURCES}")
+        self._layout_on = c.layout_cost > 0 or c.layout_block_p is not None
+        learned = self._layout_on and c.layout_source == "learned"
+        self._prior = _layout_prior(c.layout_checkpoint) if learned else None
         self._kept = np.zeros((1, 1), np.float32)  # walls and low furniture: kept
+        self._tall = np.zeros((1, 1), np.float32)  # of them, wall-high ones (the wall lines)
         self._fading = np.zeros((1, 1), np.float32)  # person-high obstacles: fade
         self._stamp: float | None = None
         self._origin = np.zeros(2)
@@ -118,6 +139,7 @@ class EgoMap:
         self._goal = np.asarray(goal_xy, np.float64)
         self._kept = np.zeros((int(shape[1]), int(shape[0])), np.float32)
         self._fading = np.zeros_like(self._kept)
+        self._tall = np.zeros_like(self._kept)
         self._stamp = None
         self._route = None
         self._since_route = 0
@@ -210,7 +232,8 @@ class EgoMap:
         # the image's top row cuts a wall nearer than ~1.2 m, and a person nearer than ~0.7 m
         # (1.7 m tall); only past that can a cut-off obstacle be told to be a wall
         # static: walls and furniture too low to be a person; the rest may walk away
-        wall = hit & ((top >= c.wall_top_m) | (band[0] & (near >= 0.75)) | (top < c.person_min_m))
+        tall = hit & ((top >= c.wall_top_m) | (band[0] & (near >= 0.75)))
+        wall = tall | (hit & (top < c.person_min_m))
         reach = np.where(hit, near, c.depth_max - 0.5)  # forward distance seen free
         step = 0.5 * c.resolution
         n = int(np.ceil((c.depth_max + 0.5) / step))
@@ -231,6 +254,9 @@ class EgoMap:
         ex = pose[0] + cs * r - sn * r * u[:, None]
         ey = pose[1] + sn * r + cs * r * u[:, None]
         self._add(np.stack([ex[wall].ravel(), ey[wall].ravel()], 1), c.hit, self._kept)
+        if c.layout_source == "wall_lines" and self._layout_on:
+            self._add(seen_free, -c.wall_miss, self._tall)
+            self._add(np.stack([ex[tall].ravel(), ey[tall].ravel()], 1), c.hit, self._tall)
         low = hit & ~wall
         self._add(np.stack([ex[low].ravel(), ey[low].ravel()], 1), c.hit, self._fading)
         self.people_cols = np.nonzero(low)[0]
@@ -291,7 +317,11 @@ class EgoMap:
             tries.append((self.kept, c.inflate_m))
         if c.fallback_inflate_m is not None:
             tries.append((self.kept if c.people_fallback else self.occupancy, c.fallback_inflate_m))
-        wall_p = self.layout_wall_probability() if self._prior is not None else None
+        if c.layout_block_p is not None:
+            block = self.layout_blocked()
+            layers = [self.occupancy] + ([self.kept] if c.people_fallback else [])
+            tries = [(occ | block, c.inflate_m) for occ in layers] + tries
+        wall_p = self.layout_wall_probability() if c.layout_cost > 0 else None
         speed = None if wall_p is None else 1.0 / (1.0 + c.layout_cost * wall_p)
         for occ, inflate in tries:
             free = self._free(pose_xy, inflate, occ)
@@ -306,16 +336,65 @@ class EgoMap:
                 continue
         return None
 
+    def _layout_probability(self) -> np.ndarray | None:
+        """float32 (H, W): the layout prior's raw P(wall), or None with the prior off."""
+        if not self._layout_on:
+            return None
+        if self.cfg.layout_source == "wall_lines":
+            return WALL_LINE_P * self.wall_lines.astype(np.float32)  # type: ignore[no-any-return]
+        assert self._prior is not None
+        return self._prior.wall_probability(self.kept, self.known)
+
+    @property
+    def wall_lines(self) -> np.ndarray:
+        """bool (H, W): never-observed cells on the straight continuation of a wall-high run at
+        least `wall_prior_min_m` long, up to `wall_lines_m` and no further than the first
+        observed cell (the "wall_lines" layout source; wall-high cells are only mapped with it)."""
+        c = self.cfg
+        tall = self._tall > c.occupied
+        unknown = ~self.known
+        n_min = max(2, round(c.wall_prior_min_m / c.resolution))
+        n_ext = max(1, round(c.wall_lines_m / c.resolution))
+        out = np.zeros(tall.shape, bool)
+        for axis in (1, 0):  # runs along x (columns), then along y (rows)
+            shape = (1, n_min) if axis == 1 else (n_min, 1)
+            runs = ndimage.binary_opening(tall, structure=np.ones(shape, bool))
+            if not runs.any():
+                continue
+            for step in (1, -1):  # grown cell by cell through never-observed cells only
+                grown = runs.copy()
+                front = runs
+                for _ in range(n_ext):
+                    front = np.roll(front, step, axis=axis) & unknown & ~grown
+                    if step == 1:
+                        (front[:, 0] if axis == 1 else front[0])[...] = False
+                    else:
+                        (front[:, -1] if axis == 1 else front[-1])[...] = False
+                    if not front.any():
+                        break
+                    grown |= front
+                out |= grown & unknown
+        return out
+
     def layout_wall_probability(self) -> np.ndarray:
         """float32 (H, W): the layout prior's P(wall) on never-observed cells, spread over
         `inflate_m` as the route's obstacles are (0 on observed cells; all 0 without a prior)."""
-        if self._prior is None:
+        raw = self._layout_probability()
+        if raw is None:
             return np.zeros(self._kept.shape, np.float32)
-        known = self.known
-        p = self._prior.wall_probability(self.kept, known)
-        p[known] = 0.0
+        p = raw.copy()
+        p[self.known] = 0.0
         k = max(1, round(self.cfg.inflate_m / self.cfg.resolution))
         return ndimage.maximum_filter(p, size=2 * k + 1)  # type: ignore[no-any-return]
+
+    def layout_blocked(self) -> np.ndarray:
+        """bool (H, W): never-observed cells the layout prior calls wall with p >= `layout_block_p`
+        (all False without a prior or with the block off)."""
+        c = self.cfg
+        raw = self._layout_probability()
+        if raw is None or c.layout_block_p is None:
+            return np.zeros(self._kept.shape, bool)
+        return (raw >= c.layout_block_p) & ~self.known  # type: ignore[no-any-return]
 
     def waypoint(self, pose: np.ndarray) -> np.ndarray:
         """World (2,): the point `lookahead_m` along the route (the goal itself when nearer)."""

@@ -158,6 +158,9 @@ class PlannerOptions:
     turn: bool = False
     layout_cost: float = 0.0  # the own map's learned layout prior (0 = off)
     layout_checkpoint: str | None = None  # None = the shipped layout_prior
+    layout_block_p: float | None = None  # the prior as obstacles (None = off)
+    layout_source: str = "learned"  # or "wall_lines"
+    wall_lines_m: float = 8.0
     slot_turn: bool = False
     intent_checkpoint: str | None = None  # None = the shipped intent_label
     variant: str = "fast"  # the shipped planner: "fast" or "wide" ("default": wide's old name)
@@ -223,6 +226,9 @@ def main(comp: Component) -> None:
             layout_checkpoint=None
             if opts.layout_checkpoint is None
             else str(opts.layout_checkpoint),
+            layout_block_p=None if opts.layout_block_p is None else float(opts.layout_block_p),
+            layout_source=str(opts.layout_source),
+            wall_lines_m=float(opts.wall_lines_m),
         )
     )
     stall = StallRecovery()  # per episode with the map
@@ -242,6 +248,9 @@ def main(comp: Component) -> None:
         "route_searches": float(egomap.replans),
         "route_unreachable": float(egomap.unreachable),
         "route_layout_cost": float(egomap.cfg.layout_cost),  # the layout prior's cost (0: off)
+        # the prior as obstacles: its threshold (0: off) and the wall-lines source (1: on)
+        "route_layout_block_p": float(egomap.cfg.layout_block_p or 0.0),
+        "route_wall_lines": float(egomap.cfg.layout_source == "wall_lines"),
         "stall_recoveries": float(stall.triggered),
         "stall_recoveries_refused": float(stall.refused),
         "route_turns": float(shim.turns),

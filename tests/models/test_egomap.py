@@ -188,3 +188,78 @@ def test_the_wall_prior_gives_way_when_it_closes_the_only_gap() -> None:
     assert abs(path[np.argmin(np.abs(path[:, 0]))][1]) < 0.5
     off = _wall_across(EgoMapConfig(), seen)
     assert not off.wall_extension.any()
+
+
+def test_wall_lines_map_wall_high_obstacles_only() -> None:
+    # a wall (2.5 m) in the left half of the view, a cabinet (1.1 m) in the right half, both 2 m
+    # ahead: both are kept; only the wall is wall-high, so only it makes a wall line
+    egomap = EgoMap(EgoMapConfig(layout_source="wall_lines", layout_block_p=0.5))
+    egomap.reset(np.array([0.0, 0.0]), np.array([6.0, 0.0]))
+    depth = frame([(0, 31, 2.0, 2.5), (32, 63, 2.0, 1.1)])
+    egomap.update(depth, np.array([0.0, 0.0, 0.0]), 0.0)
+    kept = egomap.cell_centres(egomap.kept)
+    tall = egomap.cell_centres(egomap._tall > egomap.cfg.occupied)
+    assert (kept[:, 1] > 0.1).any() and (kept[:, 1] < -0.1).any()  # both seen (left: y > 0)
+    assert len(tall) and (tall[:, 1] > -0.1).all()  # only the wall is wall-high
+    lines = egomap.cell_centres(egomap.wall_lines)
+    assert len(lines) and (np.abs(lines[:, 0] - 2.2) < 0.35).all()  # the wall's line, x ≈ 2
+    assert lines[:, 1].max() > 4.0  # on beyond the view's edge (y ≈ 2 at 2 m) into the unseen
+    # without the source nothing wall-high is mapped and there are no lines
+    off = EgoMap()
+    off.reset(np.array([0.0, 0.0]), np.array([6.0, 0.0]))
+    off.update(depth, np.array([0.0, 0.0, 0.0]), 0.0)
+    assert not off.wall_lines.any() and not off.layout_blocked().any()
+
+
+def _seen_wall_line(seen_gap: bool, reach_m: float = 8.0) -> EgoMap:
+    """A map from (-2, 0) to (2, 0): the wall x = 0 seen wall-high on 0.5 < y < 5, the rest of the
+    line never observed, except (seen_gap) a door 1 m wide at y -3.5..-2.5 observed free; the map
+    spans y -8..8. Lines reach `reach_m`."""
+    cfg = EgoMapConfig(
+        layout_source="wall_lines", layout_block_p=0.5, wall_lines_m=reach_m, stretch=False
+    )
+    egomap = EgoMap(cfg)
+    egomap.reset(np.array([-2.0, 0.0]), np.array([2.0, 0.0]))
+    cells = egomap.cell_centres(np.ones_like(egomap.occupancy))
+    on_wall = np.abs(cells[:, 0]) < 0.1
+    wall = on_wall & (cells[:, 1] > 0.5) & (cells[:, 1] < 5.0)
+    egomap._add(cells[wall], 3.0, egomap._kept)
+    egomap._add(cells[wall], 3.0, egomap._tall)
+    if seen_gap:
+        door = np.abs(cells[:, 0]) < 0.6
+        door &= (cells[:, 1] > -3.5) & (cells[:, 1] < -2.5)
+        egomap._add(cells[door], -0.5, egomap._kept)
+    return egomap
+
+
+def test_wall_lines_run_on_through_the_unseen_and_stop_at_an_observed_cell() -> None:
+    egomap = _seen_wall_line(seen_gap=True)
+    ys = egomap.cell_centres(egomap.wall_lines)[:, 1]
+    below, above = ys[ys < 2.5], ys[ys > 2.5]
+    assert below.max() < 0.6 and below.min() > -2.6  # down to the observed door, not past it
+    assert above.min() > 4.9 and above.max() > 7.8  # up through the unseen to the map's edge
+    short = _seen_wall_line(seen_gap=True, reach_m=1.0)
+    ys = short.cell_centres(short.wall_lines)[:, 1]
+    assert ys.max() < 6.1 and ys.min() > -0.6  # 1 m on from each seen end
+    path = egomap.route(np.array([-2.0, 0.0]))
+    assert path is not None
+    crossing = path[np.argmin(np.abs(path[:, 0]))][1]
+    assert -3.5 < crossing < -2.5  # through the seen door, not the unseen stretch at y ≈ 0
+    plain = EgoMap(EgoMapConfig(stretch=False))
+    plain.reset(np.array([-2.0, 0.0]), np.array([2.0, 0.0]))
+    plain._kept[:] = egomap._kept
+    direct = plain.route(np.array([-2.0, 0.0]))
+    assert direct is not None and abs(direct[np.argmin(np.abs(direct[:, 0]))][1]) < 0.5
+
+
+def test_wall_lines_closing_every_way_are_dropped() -> None:
+    egomap = _seen_wall_line(seen_gap=False, reach_m=20.0)  # across the whole map: no way round
+    assert egomap.layout_blocked().any()
+    path = egomap.route(np.array([-2.0, 0.0]))
+    assert path is not None  # searched again without the lines: through the unseen stretch
+    assert abs(path[np.argmin(np.abs(path[:, 0]))][1]) < 0.5
+
+
+def test_an_unknown_layout_source_is_refused() -> None:
+    with pytest.raises(ValueError, match="layout_source 'walls'"):
+        EgoMap(EgoMapConfig(layout_source="walls", layout_block_p=0.5))

@@ -260,6 +260,8 @@ def test_pointnav_s1_plans_along_its_own_map(daemon: Daemon) -> None:
     assert f"sparkd_component_value{{{value.format('route_turns')}}}" in text
     # the layout prior is off by default, and /metrics says so
     assert f"sparkd_component_value{{{value.format('route_layout_cost')}}} 0.0" in text
+    assert f"sparkd_component_value{{{value.format('route_layout_block_p')}}} 0.0" in text
+    assert f"sparkd_component_value{{{value.format('route_wall_lines')}}} 0.0" in text
 
 
 def _run_to_end(daemon: Daemon, req: dict[str, Any]) -> dict[str, Any]:

@@ -24,13 +24,24 @@ def test_options_come_from_the_config_the_component_is_given() -> None:
         "planner.max_slot_age_s": 1.5,
         "planner.route": False,
         "planner.recovery": False,
+        "planner.layout_block_p": 0.5,
+        "planner.layout_source": "wall_lines",
+        "planner.wall_lines_m": 6.0,
     }
     cfg = resolve_config(overrides=over).model_dump(mode="json")
     opts = PlannerOptions.from_config(cfg)
     assert (opts.euler_steps, opts.n_candidates) == (2, 4)
     assert (opts.period_s, opts.max_slot_age_s) == (0.2, 1.5)
     assert not opts.route and not opts.recovery
+    assert (opts.layout_block_p, opts.layout_source, opts.wall_lines_m) == (0.5, "wall_lines", 6.0)
     assert PlannerOptions.from_config({}) == PlannerOptions()
+
+
+def test_a_bad_layout_source_or_threshold_is_refused_by_the_config() -> None:
+    with pytest.raises(ConfigError, match="layout_source"):
+        resolve_config(overrides={"planner.layout_source": "walls"})
+    with pytest.raises(ConfigError, match="layout_block_p"):
+        resolve_config(overrides={"planner.layout_block_p": 1.5})
 
 
 def test_a_planner_checkpoint_is_taken_from_the_config_and_checked(tmp_path: Path) -> None:

@@ -1,4 +1,4 @@
-"""python docs/recipes/2026-12-24/pn_oracle_prior.py N OFFSET OUT doors=open|closed [p=0.9] [cost=10]
+"""python docs/recipes/2026-12-24/pn_oracle_prior.py N OFFSET OUT doors=open|closed [p=0.9] [cost=10] [block=P]
 
 A privileged bound, not a method: what a PERFECT layout prior would be worth through the route
 cost the learned one uses (`EgoMapConfig.layout_cost`). The shipped s1 (fast planner, own-map
@@ -8,6 +8,8 @@ the scene's truth: probability p on the never-observed cells of the true walls a
 prior knows where the doors are: a soft version of pn_fullmap.py part=walls). doors=closed: the
 door gaps are drawn as wall too (the prior knows every wall line but not where its door is,
 which is the most any prior of the layout's rules could know before the door is seen).
+block=P (added 2026-12-24 04:10 UTC): the perfect prior as obstacles (`layout_block_p = P`; use
+with cost=0) instead of a cost.
 """
 
 import json
@@ -64,7 +66,7 @@ World.__init__ = init  # type: ignore[method-assign]
 reset_orig = EgoMap.reset
 EgoMap.reset = reset  # type: ignore[method-assign]
 planner = FlowPlanner.load(variant="fast")
-route = EgoMapConfig(layout_cost=cost)
+route = EgoMapConfig(layout_cost=cost, layout_block_p=float(opt["block"]) if "block" in opt else None)
 rows = []
 t0 = time.monotonic()
 for i, spec in enumerate(make_episodes("pointnav", "val", n, seed_offset=off)):

@@ -29,3 +29,50 @@ $py docs/recipes/2026-12-14/paired_test.py s1=docs/results/f3_val/2026-12-23c/va
 # route goes out through the predicted outside and round, instead of the people fallback (the
 # kept layer alone) that the hard prior reaches. Next: the learned prior as obstacles, with the
 # route searched without it when it leaves no way (EgoMapConfig.layout_block_p).
+
+# 04:06 UTC. Built: EgoMapConfig.layout_block_p, the prior as obstacles (never-observed cells with
+# p >= P block the route through both layers, then the kept one, before the searches without the
+# prior). Smoke runs (not counted): pn_oracle_prior.py on 8066 and 8086, and pn_layout.py
+# block=0.5 ckpt=prior_b on val 8660..8662 (so fresh PointNav val now starts at 8670).
+# The learned priors' hard masks on the held-out val maps 9800..9819 (/tmp/pr.py, a report: the
+# share of never-observed cells inside the building that p >= 0.5 blocks, and how many of those lie
+# within 0.2 m of a true wall): prior A 29 % blocked, 21 % of them near a wall (interior wall
+# recall 43 %); prior B 22 % blocked, 34 % near a wall (recall 51 %). At p >= 0.9: 6 % / 5 %
+# blocked, 21 % / 31 % near a wall. Interior floor would be closed far more often than interior
+# walls found: neither learned prior is a hard prior of the interior walls.
+# Two diagnostics on the bound's block (val 8060..8179; nothing chosen): the perfect prior through
+# the new mode, doors open (block 0.5, no cost: should repeat route-only give=unknown), and doors
+# closed (every wall line known, not its door; the most a layout prior could know), block 0.5 with
+# the cost 10 for the searches after the block (a wall line whose door is unseen is crossed at its
+# cheapest point only when no way round it is known).
+$py docs/recipes/2026-12-24/pn_oracle_prior.py 120 8060 $V/val_8060_oracle_block_open.json doors=open cost=0 block=0.5
+$py docs/recipes/2026-12-24/pn_oracle_prior.py 120 8060 $V/val_8060_oracle_block_closed.json doors=closed cost=10 block=0.5
+$py docs/recipes/2026-12-14/paired_test.py s1=docs/results/f3_val/2026-12-23c/val_8060_s1.json \
+  unknown=$V/val_8060_route_unknown.json bopen=$V/val_8060_oracle_block_open.json \
+  bclosed=$V/val_8060_oracle_block_closed.json \
+  softclosed=docs/results/f3_val/2026-12-24/val_8060_oracle_doors_closed.json \
+  --pairs bopen-s1 bopen-unknown bclosed-s1 bclosed-softclosed
+# 04:19 UTC read: perfect prior, doors open, block mode 70.0 % (Col 20.0; ends 83/13/24), − s1
+# +15.0 [+8.3, +22.5], − route-only give=unknown −1.7 [−4.2, +0.0] (the new mode repeats the
+# bound). Doors closed (every wall line known, not its door), block + cost 10: 67.5 % (Col 21.7;
+# 80/14/26), − s1 **+12.5 [+4.2, +21.7]**, − the same knowledge as a cost alone (63.3 %) +4.2
+# [−2.5, +10.8]. So a prior that only knows where the wall lines run, not their doors, is worth
+# most of the bound through the block mode. The floor plans are BSP cuts (`sparkd.sim.layouts`):
+# every wall spans its parent rectangle, straight, 2.5 m high (furniture <= 1.8 m).
+#
+# 04:22 UTC. Built: EgoMapConfig.layout_source = "wall_lines", a rule in place of the learned
+# net: the own map also keeps wall-high cells (seen reaching wall_top_m), and a straight run of
+# them >= 1 m is taken to go on along its axis through never-observed cells up to wall_lines_m
+# (8 m) or the first observed cell (p = 0.9 there). Sanity pictures on TRAIN episodes 1500..1503
+# (/tmp/wl_img.py, not kept); route search 24–41 ms p50 with it.
+#
+# 04:22 UTC, the declared comparison, written before either arm runs. Fresh val PointNav
+# 8670..8909 (240 paired; val then used through 8909): the shipped s1 against s1 with
+# layout_source=wall_lines, layout_block_p=0.5, layout_cost=10 (the settings of the doors-closed
+# bound above, fixed before this run). Rule: ΔSR >= 0, ΔCol <= 0, and the 95 % paired CI of ΔSR
+# or of ΔCol excludes 0 in the better direction. Only then the new default and one test shot on
+# 200000..200199 (paired with the shipped test file of 2026-12-23b), reported whatever it says.
+for o in 8670 8790; do
+  $py docs/recipes/2026-12-24/pn_layout.py 120 $o $V/val_${o}_base.json val
+  $py docs/recipes/2026-12-24/pn_layout.py 120 $o $V/val_${o}_lines.json val layout=10 block=0.5 source=wall_lines
+done

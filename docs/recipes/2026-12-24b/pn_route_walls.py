@@ -75,5 +75,10 @@ for i, spec in enumerate(make_episodes("pointnav", "val", n, seed_offset=off)):
     r = run_pointnav(spec, planner, route=EgoMapConfig(), recovery=RecoveryConfig())
     rows.append(r)
     print(episode_line(off + i, r), flush=True)
-meta = dict(split="val", offset=off, options={"route_walls": 1, **opt}, eval_s=round(time.monotonic() - t0, 1))
+meta = dict(
+    split="val",
+    offset=off,
+    options={"route_walls": 1, **opt},
+    eval_s=round(time.monotonic() - t0, 1),
+)
 print(json.dumps(save_rows(out, rows, **meta)), flush=True)
