@@ -76,3 +76,20 @@ for o in 8670 8790; do
   $py docs/recipes/2026-12-24/pn_layout.py 120 $o $V/val_${o}_base.json val
   $py docs/recipes/2026-12-24/pn_layout.py 120 $o $V/val_${o}_lines.json val layout=10 block=0.5 source=wall_lines
 done
+$py docs/recipes/2026-12-14/paired_test.py base=$V/val_8670_base.json,$V/val_8790_base.json \
+  lines=$V/val_8670_lines.json,$V/val_8790_lines.json --pairs lines-base
+# 04:55 UTC read: base 66.7 % [60.4, 72.5], Col 17.1; wall lines 69.2 % [63.3, 75.0], Col 19.6;
+# ΔSR +2.5 [−2.9, +7.9], ΔCol +2.5 [−2.5, +7.1] (8670: 63.3 → 66.7, 8790: 70.0 → 71.7). Ends
+# (stop/timeout/contact) 158/41/41 → 164/29/47. The rule is NOT met (ΔCol > 0, neither CI excludes
+# 0): not the default, no test shot on it. Flips: 15 timeouts become successes and 9 contacts; 9
+# successes become timeouts; successes and contacts swap 11 each way. The lines do what the bound
+# said (timeouts 41 → 29), and about a third of the freed episodes end in a contact.
+#
+# 04:56 UTC, a replication declared before it runs (more power for the same question; the rule
+# above stays the decision and is already not met on 8670..8909, so no choice rides on this): the
+# same two arms on fresh val 8910..9149 (240; val then used through 9149), reported alone and
+# pooled with 8670..8909 (480). A test shot only if the POOLED 480 met the rule above.
+for o in 8910 9030; do
+  $py docs/recipes/2026-12-24/pn_layout.py 120 $o $V/val_${o}_base.json val
+  $py docs/recipes/2026-12-24/pn_layout.py 120 $o $V/val_${o}_lines.json val layout=10 block=0.5 source=wall_lines
+done
