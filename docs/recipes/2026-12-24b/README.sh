@@ -85,10 +85,10 @@ $py docs/recipes/2026-12-14/paired_test.py base=$V/val_8670_base.json,$V/val_879
 # successes become timeouts; successes and contacts swap 11 each way. The lines do what the bound
 # said (timeouts 41 → 29), and about a third of the freed episodes end in a contact.
 #
-# 04:56 UTC, a replication declared before it runs (more power for the same question; the rule
-# above stays the decision and is already not met on 8670..8909, so no choice rides on this): the
-# same two arms on fresh val 8910..9149 (240; val then used through 9149), reported alone and
-# pooled with 8670..8909 (480). A test shot only if the POOLED 480 met the rule above.
+# 04:55 UTC, a replication declared before it runs, for the size of the effect only: the decision
+# above stands (not met, not the default, no test shot) whatever this says. The same two arms on
+# fresh val 8910..9149 (240; val then used through 9149), reported alone and pooled with
+# 8670..8909 (480).
 for o in 8910 9030; do
   $py docs/recipes/2026-12-24/pn_layout.py 120 $o $V/val_${o}_base.json val
   $py docs/recipes/2026-12-24/pn_layout.py 120 $o $V/val_${o}_lines.json val layout=10 block=0.5 source=wall_lines
