@@ -210,27 +210,29 @@ def _strip_prior(egomap: EgoMap, gap: tuple[float, float] | None) -> None:
     egomap._prior = prior
 
 
+START, GOAL = np.array([0.0, 0.0]), np.array([0.0, 6.0])
+
+
+def _strip_map(gap: tuple[float, float] | None) -> EgoMap:
+    """A block-mode own map from START to GOAL with `_strip_prior`'s prior."""
+    egomap = EgoMap(EgoMapConfig(layout_block_p=0.5, stretch=False))
+    egomap.reset(START, GOAL)
+    _strip_prior(egomap, gap)
+    return egomap
+
+
 def test_the_block_mode_goes_round_predicted_walls_and_drops_them_when_they_close_all() -> None:
-    cfg = EgoMapConfig(layout_block_p=0.5, stretch=False)
-    start, goal = np.array([0.0, 0.0]), np.array([0.0, 6.0])
-    egomap = EgoMap(cfg)
-    egomap.reset(start, goal)
-    _strip_prior(egomap, (2.0, 3.2))
+    egomap = _strip_map((2.0, 3.2))
     assert egomap.layout_blocked().any()
-    route = egomap.route(start)
+    route = egomap.route(START)
     assert route is not None
     crossing = route[np.argmin(np.abs(route[:, 1] - 3.0))]
     assert 2.0 < crossing[0] < 3.2, crossing  # through the gap the prior leaves
     # a prior that closes every way is dropped: the route is the one without it
-    closed = EgoMap(cfg)
-    closed.reset(start, goal)
-    _strip_prior(closed, None)
-    direct = closed.route(start)
+    direct = _strip_map(None).route(START)
     assert direct is not None and np.abs(direct[:, 0]).max() < 0.3
     # observed cells are never blocked by the prior
-    seen = EgoMap(cfg)
-    seen.reset(start, goal)
-    _strip_prior(seen, None)
+    seen = _strip_map(None)
     seen._kept[:] = -0.1  # every cell seen free
     assert not seen.layout_blocked().any()
 
@@ -238,22 +240,19 @@ def test_the_block_mode_goes_round_predicted_walls_and_drops_them_when_they_clos
 def test_the_block_mode_tries_the_kept_layer_before_dropping_the_prior() -> None:
     # a person-high obstacle (fading layer) closes the prior's gap; the kept layer alone with
     # the prior still has the way through the gap, which beats dropping the prior
-    cfg = EgoMapConfig(layout_block_p=0.5, stretch=False)
-    start, goal = np.array([0.0, 0.0]), np.array([0.0, 6.0])
-    egomap = EgoMap(cfg)
-    egomap.reset(start, goal)
-    _strip_prior(egomap, (2.0, 3.2))
+    egomap = _strip_map((2.0, 3.2))
+    cfg = egomap.cfg
     r = int((3.0 - egomap.origin[1]) / cfg.resolution)
     c0, c1 = (int((g - egomap.origin[0]) / cfg.resolution) for g in (1.5, 3.7))
     egomap._fading[r - 2 : r + 3, c0:c1] = cfg.clamp[1]  # someone standing in the gap
-    route = egomap.route(start)
+    route = egomap.route(START)
     assert route is not None
     crossing = route[np.argmin(np.abs(route[:, 1] - 3.0))]
     assert 1.5 < crossing[0] < 3.7, crossing  # still the gap (through the person), not straight
     off = EgoMap(EgoMapConfig(stretch=False))
-    off.reset(start, goal)
+    off.reset(START, GOAL)
     off._fading[:] = egomap._fading
-    plain = off.route(start)
+    plain = off.route(START)
     assert plain is not None and np.abs(plain[:, 0]).max() < 0.3
 
 
