@@ -93,3 +93,28 @@ for o in 8910 9030; do
   $py docs/recipes/2026-12-24/pn_layout.py 120 $o $V/val_${o}_base.json val
   $py docs/recipes/2026-12-24/pn_layout.py 120 $o $V/val_${o}_lines.json val layout=10 block=0.5 source=wall_lines
 done
+$py docs/recipes/2026-12-14/paired_test.py base=$V/val_8910_base.json,$V/val_9030_base.json \
+  lines=$V/val_8910_lines.json,$V/val_9030_lines.json --pairs lines-base
+$py docs/recipes/2026-12-14/paired_test.py \
+  base=$V/val_8670_base.json,$V/val_8790_base.json,$V/val_8910_base.json,$V/val_9030_base.json \
+  lines=$V/val_8670_lines.json,$V/val_8790_lines.json,$V/val_8910_lines.json,$V/val_9030_lines.json \
+  --pairs lines-base
+# 05:40 UTC read, the replication (decides nothing, as declared): 8910..9149 base 59.2 % [52.9,
+# 65.4], Col 21.2; lines 66.7 % [60.8, 72.5], Col 20.8; ΔSR +7.5 [+1.7, +13.8], ΔCol −0.4 [−5.4,
+# +4.6] (8910: 61.7 → 65.8, 9030: 56.7 → 67.5; ends 141/48/51 → 159/31/50). Pooled 480: base
+# 62.9 % [58.5, 67.1], lines 67.9 % [63.8, 72.1]; ΔSR +5.0 [+0.8, +9.2], ΔCol +1.0 [−2.5, +4.6].
+# Timeouts 89 → 60 over the 480. The declared decision stands: the rule was not met on
+# 8670..8909, so the lines are not the default and get no test shot on this evidence.
+#
+# 05:41 UTC, a CONFIRMATION declared before it runs, and the decision it carries: the same two
+# arms, the same settings, on fresh val 9150..9389 (240 paired; PointNav val then used through
+# 9389), judged alone by the same rule (ΔSR >= 0, ΔCol <= 0, the paired CI of ΔSR or ΔCol
+# excluding 0 in the better direction). Met: the next step is the lines as the default and one
+# test shot on 200000..200199 paired with docs/results/f3_test/2026-12-23b/test_s1_fast.json,
+# reported whatever it says (not in this session: no time for the shot and a CI after it). Not
+# met: the lines stay opt-in and this line of work stops on val. Three looks at the same arm,
+# reported together: this is the third.
+for o in 9150 9270; do
+  $py docs/recipes/2026-12-24/pn_layout.py 120 $o $V/val_${o}_base.json val
+  $py docs/recipes/2026-12-24/pn_layout.py 120 $o $V/val_${o}_lines.json val layout=10 block=0.5 source=wall_lines
+done
