@@ -118,3 +118,11 @@ for o in 9150 9270; do
   $py docs/recipes/2026-12-24/pn_layout.py 120 $o $V/val_${o}_base.json val
   $py docs/recipes/2026-12-24/pn_layout.py 120 $o $V/val_${o}_lines.json val layout=10 block=0.5 source=wall_lines
 done
+$py docs/recipes/2026-12-14/paired_test.py base=$V/val_9150_base.json,$V/val_9270_base.json \
+  lines=$V/val_9150_lines.json,$V/val_9270_lines.json --pairs lines-base
+# 06:27 UTC read, the confirmation: base 65.0 % [59.2, 70.8], Col 18.3; lines 66.2 % [60.4, 72.1],
+# Col 22.5; ΔSR +1.2 [−4.6, +7.1], ΔCol +4.2 [−0.8, +8.8] (9150: 66.7 → 66.7, 9270: 63.3 → 65.8;
+# ends 155/41/44 → 156/30/54). NOT met: the lines stay opt-in, no test shot, and this line of
+# work stops on val, as declared. All three looks pooled (720 paired, a report): ΔSR +3.8 [+0.4,
+# +7.2], ΔCol +2.1 [−0.7, +5.0]; timeouts 130 → 90, contacts 126 → 151. PointNav val is now used
+# through 9389 (fresh from 9390; 9800..9819 hold the layout prior's val maps).
