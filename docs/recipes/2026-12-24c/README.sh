@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Session of 2026-12-24 06:39 UTC. Commands in the order they ran; each declaration or rule was
+# written here, with the time `date` printed, before the run it governs. Val only unless said.
+set -euo pipefail
+py=.venv/bin/python
+V=docs/results/f3_val/2026-12-24c
+mkdir -p $V
+
+# 06:44 UTC, smoke (used val 9660..9671, nothing chosen on it): the two new Seeker options run,
+# and change picks and ends on some episodes (9660: identical; 9662: timeout -> success).
+#   PLANNER=fast ROUTE_MEMORY=1 WALL_LINES=1 $py docs/recipes/2026-12-24c/vln_eval.py seek 10 9662 /tmp/v1.json val
+
+# 06:50 UTC, DECLARED before either arm runs. VLN `stream` with the seek front-end (the shipped
+# stack, fast planner). Arm B = route_memory + wall_lines together (the route to a target
+# estimate starts on a copy of everything the explorer has mapped, instead of an empty map; the
+# explorer's map predicts unseen stretches of seen straight walls: route block 0.5 + cost 10,
+# frontiers facing only such cells dropped). Arm A = shipped. Fresh VLN val 1760..1959, 200
+# paired. Rule (as s1's): met iff ΔSR >= 0, ΔCol <= 0, and one of the two paired 95 % CIs
+# excludes 0 in the better direction. Met: both options become the default
+# (reasoner.seek_route_memory / seek_wall_lines) and ONE test shot on 200000..200199. Not met:
+# they stay opt-in, no test shot. The two options are not separated by this run.
+for off in 1760 1860; do
+  PLANNER=fast $py docs/recipes/2026-12-24c/vln_eval.py seek 100 $off $V/val_${off}_shipped.json val > $V/val_${off}_shipped.log &
+  PLANNER=fast ROUTE_MEMORY=1 WALL_LINES=1 $py docs/recipes/2026-12-24c/vln_eval.py seek 100 $off $V/val_${off}_memlines.json val > $V/val_${off}_memlines.log &
+done
+wait
