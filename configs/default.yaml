@@ -58,6 +58,8 @@ reasoner:
   seek_turn_clamp_deg: null  # seek: the answer names no heading further off (deg); null = as it lies
   seek_room_net: false    # seek: search toward / refuse estimates outside the named room (room recogniser)
   room_net_checkpoint: null  # seek_room_net: null = the shipped room recogniser
+  seek_route_memory: false  # seek: the route to an estimate starts on the explorer's map
+  seek_wall_lines: false  # seek: the explorer's map predicts unseen stretches of seen walls
 latency:
   model: zero           # zero | measured | profile:NAME (configs/latency/NAME.yaml)
   scale: 1.0            # multiplies measured costs

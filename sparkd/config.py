@@ -200,6 +200,12 @@ class ReasonerSettings(Section):
     # instruction names and refuses estimates it reads as another room (the seeker's `room_net`)
     seek_room_net: bool = False
     room_net_checkpoint: Path | None = None  # seek_room_net: None = the shipped room recogniser
+    # seek: the route to a target estimate starts on a copy of the explorer's map, everything seen
+    # so far, instead of an empty map (the seeker's `route_memory`)
+    seek_route_memory: bool = False
+    # seek: the explorer's map predicts unseen stretches of seen straight walls, for its routes
+    # and its frontiers (the seeker's `wall_lines`)
+    seek_wall_lines: bool = False
 
     @field_validator("detector_checkpoint", "room_net_checkpoint")
     @classmethod

@@ -169,6 +169,9 @@ def test_the_seek_front_end_is_a_reasoner_option() -> None:
     room = resolve_config(overrides={"reasoner.seek_room_net": True})
     assert room.reasoner.seek_room_net and room.reasoner.room_net_checkpoint is None
     assert not resolve_config().reasoner.seek_room_net  # opt-in
+    for key in ("seek_route_memory", "seek_wall_lines"):
+        assert not getattr(resolve_config().reasoner, key)  # opt-in
+        assert getattr(resolve_config(overrides={f"reasoner.{key}": True}).reasoner, key)
     for key in ("reasoner.room_net_checkpoint", "reasoner.detector_checkpoint"):
         with pytest.raises(ConfigError, match=r"no model\.safetensors"):
             resolve_config(overrides={key: "/nonexistent"})

@@ -352,7 +352,7 @@ def models_in_use() -> dict[str, str]:
     another intent probe), comma-separated; reasoner: "shipped", or the checkpoints that replace the shipped ones
     ("vlm:PATH", "hf:PATH", "bridge:PATH", "meanpool:PATH", "front_end:seek", "detector:PATH",
     "seek_size_check", "seek_turn_clamp_deg:DEG", "seek_room_net" or "seek_room_net:PATH",
-    comma-separated)."""
+    "seek_route_memory", "seek_wall_lines", comma-separated)."""
     from sparkd.config import resolve_config
 
     cfg = resolve_config()
@@ -375,6 +375,7 @@ def models_in_use() -> dict[str, str]:
         if r.seek_room_net:
             path = r.room_net_checkpoint
             parts.append("seek_room_net" if path is None else f"seek_room_net:{path}")
+        parts += [k for k in ("seek_route_memory", "seek_wall_lines") if getattr(r, k)]
     planner = [f"checkpoint:{p.checkpoint}" if p.checkpoint is not None else p.variant]
     if p.turn:
         planner.append("turn")

@@ -144,6 +144,10 @@ class EgoMap:
         self._route = None
         self._since_route = 0
 
+    def contains(self, xy: np.ndarray) -> bool:
+        """Does the world point `xy` lie on the map's grid?"""
+        return bool(self._cells(np.asarray(xy, np.float64)[None])[2][0])
+
     def set_goal(self, goal_xy: np.ndarray) -> None:
         """Route to `goal_xy` from now on (the map is kept; the route is searched again)."""
         self._goal = np.asarray(goal_xy, np.float64)

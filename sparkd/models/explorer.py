@@ -23,6 +23,7 @@ HEAD_WEIGHT_M = 0.5  # frontier cost: metres of route per radian off the stated 
 REPICK_EVERY = 30  # calls (3 s at 10 Hz); sooner when the frontier is reached or explored
 MIN_CLUSTER = 3  # frontier cells
 MIN_DIST_M = 1.0  # frontiers nearer than this along the map are not picked
+WALL_COST = 10.0  # `wall_lines`: the route's cost factor on predicted wall cells (as s1's val arms)
 GOAL_MIN_M = 3.0  # the waypoint is put at least this far along its direction (the planner slows
 # down for a near goal, and a frontier is a place to pass, not to stop at)
 
@@ -36,12 +37,17 @@ class Explorer:
         turn_weight_m: float = 0.0,
         away_weight: float = 0.0,
         frontier_cost: Callable[[np.ndarray], float] | None = None,
+        wall_lines: bool = False,
     ) -> None:
         """`turn_weight_m`: frontier cost, metres per radian between the robot's heading and the
         frontier's bearing (0: the robot's heading does not count); `away_weight`: a frontier
         costs this many metres less per metre it lies from the episode's start (in [0, 1): the
         target is rarely in the start's room); `frontier_cost`: metres added to a frontier's
-        cost from its world xy (e.g. its distance to a room of the named kind; None: nothing)."""
+        cost from its world xy (e.g. its distance to a room of the named kind; None: nothing);
+        `wall_lines`: the map predicts unseen stretches of seen straight walls (`EgoMapConfig`'s
+        "wall_lines" layout source, as obstacles and as a route cost); a frontier whose only
+        unknown neighbours are such cells is not one, and frontier distances go round them when
+        a way round exists."""
         if turn_weight_m < 0.0:
             raise ValueError(f"turn_weight_m must be >= 0, got {turn_weight_m}")
         if not 0.0 <= away_weight < 1.0:
@@ -50,7 +56,11 @@ class Explorer:
         self.away_weight = away_weight
         self.frontier_cost = frontier_cost
         self.start = np.zeros(2)
-        self.map = EgoMap(EgoMapConfig(fov_deg=fov_deg, margin_m=16.0))
+        self.wall_lines = wall_lines
+        lines = {"layout_source": "wall_lines", "layout_block_p": 0.5, "layout_cost": WALL_COST}
+        self.map = EgoMap(
+            EgoMapConfig(fov_deg=fov_deg, margin_m=16.0, **(lines if wall_lines else {}))
+        )
         self.frontier: np.ndarray | None = None
         self.since = 0
         self.picks = 0
@@ -102,12 +112,19 @@ class Explorer:
         occ = m.occupancy
         known_free = (m._kept < 0) & ~occ
         unknown = (m._kept == 0) & (m._fading == 0)
+        lines = m.layout_blocked() if self.wall_lines else None
+        if lines is not None:
+            unknown &= ~lines
         front = known_free & ndimage.binary_dilation(unknown)
         lab, n = ndimage.label(front, structure=np.ones((3, 3)))
         if n == 0:
             return None
         free = m._free(xy, m.cfg.inflate_m, occ)
         field = geodesic_field(free, m._origin, m.cfg.resolution, xy)
+        if lines is not None and lines.any():
+            round_lines = geodesic_field(free & ~lines, m._origin, m.cfg.resolution, xy)
+            # where the lines cut a frontier off, its distance through them is kept
+            field = np.where(np.isfinite(round_lines), round_lines, field)
         best, best_cost = None, math.inf
         sizes = ndimage.sum(front, lab, np.arange(1, n + 1))
         for k in np.nonzero(sizes >= MIN_CLUSTER)[0]:

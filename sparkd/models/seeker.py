@@ -49,6 +49,7 @@ size check's in `sparkd.models.extent`, chosen on val views (docs/models.md, 202
 
 from __future__ import annotations
 
+import copy
 import functools
 import math
 
@@ -110,6 +111,8 @@ class Seeker:
         explore_turn_weight_m: float = 0.0,
         explore_away_weight: float = 0.0,
         room_net: RoomRecogniser | None = None,
+        route_memory: bool = False,
+        wall_lines: bool = False,
     ) -> None:
         """`direction_filter`: no target where the instruction's stated direction says it is
         not; `room_check`: refuse an estimate beside an object the named room cannot hold
@@ -122,7 +125,10 @@ class Seeker:
         cost of a frontier off the robot's heading, metres per radian; `explore_away_weight`: its
         bonus per metre from the start (`Explorer`); `room_net`: search toward, and refuse
         estimates outside, the room the instruction names as this recogniser reads it (an
-        instruction naming no room, or one the recogniser does not know: no effect)."""
+        instruction naming no room, or one the recogniser does not know: no effect);
+        `route_memory`: the route to an estimate starts from a copy of the explorer's map (all
+        that was seen so far) instead of an empty map; `wall_lines`: the explorer's map (and so
+        that copy) predicts unseen stretches of seen straight walls (`Explorer(wall_lines=)`)."""
         if turn_clamp_deg is not None and not 0.0 < turn_clamp_deg <= 180.0:
             raise ValueError(f"turn_clamp_deg must be in (0, 180], got {turn_clamp_deg}")
         phrase = target_phrase(instruction)
@@ -144,7 +150,9 @@ class Seeker:
             explore_turn_weight_m,
             explore_away_weight,
             frontier_cost=self.rooms.distance_to_named if self.rooms is not None else None,
+            wall_lines=wall_lines,
         )
+        self.route_memory = route_memory
         self.explorer.reset(pose[:2])
         self.evidence = TargetEvidence(pose[:2], fov_deg, detector.cfg.pos_weight)
         d = stated_direction(instruction)
@@ -254,8 +262,7 @@ class Seeker:
             xy, score = est, ev.at(est)  # keep the estimate
         if score >= GO:
             if self.route is None:
-                self.route = EgoMap(EgoMapConfig())
-                self.route.reset(pose[:2], xy)
+                self.route = self._route_map(pose, xy)
             elif est is not None and float(np.hypot(*(xy - est))) > 1e-6:
                 self.route.set_goal(xy)
             self.est = est = xy
@@ -281,6 +288,18 @@ class Seeker:
         else:
             wp = self.route.waypoint(pose)
         self.wp = np.asarray(wp, np.float64)
+
+    def _route_map(self, pose: np.ndarray, goal: np.ndarray) -> EgoMap:
+        """The map the route to the estimate `goal` is searched on: a copy of the explorer's
+        (`route_memory`, when `goal` lies on it) or a new one that has seen nothing yet."""
+        m = self.explorer.map
+        if self.route_memory and m.contains(goal):
+            route = copy.deepcopy(m)
+            route.set_goal(goal)
+            return route
+        route = EgoMap(EgoMapConfig())
+        route.reset(pose[:2], goal)
+        return route
 
     def _direct_ok(self, xy: np.ndarray, est: np.ndarray) -> bool:
         if not self.direct_los:

@@ -106,6 +106,8 @@ class Reasoner:
             self.size_check = bool(rcfg.get("seek_size_check", True))
             clamp = rcfg.get("seek_turn_clamp_deg")
             self.turn_clamp_deg = float(clamp) if clamp is not None else None
+            self.route_memory = bool(rcfg.get("seek_route_memory", False))
+            self.wall_lines = bool(rcfg.get("seek_wall_lines", False))
             self.room_net: Any = None
             if rcfg.get("seek_room_net", False):
                 from sparkd.models.room_net import RoomRecogniser
@@ -214,6 +216,8 @@ class Reasoner:
                     size_check=self.size_check,
                     turn_clamp_deg=self.turn_clamp_deg,
                     room_net=self.room_net,
+                    route_memory=self.route_memory,
+                    wall_lines=self.wall_lines,
                 )
             except QueryError as e:
                 self.seek_no_target += 1

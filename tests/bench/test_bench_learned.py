@@ -178,3 +178,20 @@ def test_the_room_recogniser_through_components(
     (row,) = _check_rows(out, {("vln", "stream", "idealized")})
     assert row["reasoner"] == "front_end:seek,seek_size_check,seek_room_net"
     assert row["end_reason"] == "stop" and row["SR"] == 100.0 and row["NE"] <= 3.0
+
+
+def test_the_seekers_map_options_through_components(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """`reasoner.seek_route_memory` and `reasoner.seek_wall_lines` reach the reasoner process's
+    seeker: with both on it still reaches test episode 200000's red couch and stops, and the rows
+    name both options."""
+    monkeypatch.setenv("SPARKD_REASONER__SEEK_ROUTE_MEMORY", "true")
+    monkeypatch.setenv("SPARKD_REASONER__SEEK_WALL_LINES", "true")
+    out = tmp_path / "maps"
+    _bench(
+        out, "--task", "vln", "--methods", "stream", "--modes", "idealized", "--front-end", "seek"
+    )
+    (row,) = _check_rows(out, {("vln", "stream", "idealized")})
+    assert row["reasoner"] == "front_end:seek,seek_size_check,seek_route_memory,seek_wall_lines"
+    assert row["end_reason"] == "stop" and row["SR"] == 100.0 and row["NE"] <= 3.0

@@ -71,3 +71,39 @@ def test_a_frontier_cost_hook_moves_the_pick(ahead_cost: float, side: float) -> 
     e.waypoint(np.array([0.0, 0.0, 0.0]), None)
     assert e.frontier is not None and np.sign(e.frontier[0]) == side
     assert {float(np.sign(p[0])) for p in seen} == {-1.0, 1.0}  # asked about both frontiers
+
+
+def _corridor_with_a_gap(explorer: Explorer) -> None:
+    """The corridor of `_corridor`, seen free from x = -2.5 to 4 m, whose walls reach the ceiling
+    (wall-high cells), but whose +y wall was never observed over x in [1.5, 2.5): the free cells
+    beside that stretch face unknown cells, the nearest frontier (~2 m from the origin, where the
+    inflation leaves them passable; the corridor's ends are 2.5 and 4 m away)."""
+    m = explorer.map
+    m.reset(np.zeros(2), np.zeros(2))
+    xy = m.cell_centres(np.ones_like(m.kept))
+    inside = (xy[:, 0] >= -2.5) & (xy[:, 0] <= 4.0)
+    free = inside & (np.abs(xy[:, 1]) < 0.8)
+    wall = inside & (np.abs(xy[:, 1]) >= 0.8) & (np.abs(xy[:, 1]) < 1.0)
+    gap = wall & (xy[:, 1] > 0) & (xy[:, 0] >= 1.5) & (xy[:, 0] < 2.5)
+    kept, tall = m._kept.reshape(-1), m._tall.reshape(-1)
+    kept[free] = -5.0
+    kept[wall & ~gap] = 5.0
+    tall[wall & ~gap] = 5.0
+
+
+@pytest.mark.parametrize(("lines", "side"), [(False, 1.0), (True, -1.0)])
+def test_wall_lines_drop_a_frontier_that_faces_an_unseen_stretch_of_wall(
+    lines: bool, side: float
+) -> None:
+    """Without the lines the unseen stretch of the +y wall is the nearest frontier; with them the
+    stretch is predicted wall, so the pick is the corridor's end behind the robot (2.5 m)."""
+    e = Explorer(90.0, wall_lines=lines)
+    _corridor_with_a_gap(e)
+    assert e.map.layout_blocked().any() == lines
+    e.waypoint(np.array([0.0, 0.0, 0.0]), None)
+    assert e.frontier is not None
+    if lines:
+        assert e.frontier[0] < -2.0 and abs(e.frontier[1]) < 0.8  # the end behind
+    else:
+        assert 1.4 < e.frontier[0] < 2.6 and 0.5 < e.frontier[1] < 0.8  # beside the stretch
+    assert np.sign(e.frontier[0] if lines else e.frontier[1]) == side

@@ -131,3 +131,32 @@ def test_the_turn_clamp_names_no_heading_further_off(detector: TargetDetector) -
     for bad in (0.0, -10.0, 200.0):
         with pytest.raises(ValueError, match="turn_clamp_deg"):
             Seeker(spec.instruction, detector, pose, 90.0, turn_clamp_deg=bad)
+
+
+@pytest.mark.parametrize("memory", [False, True])
+def test_route_memory_starts_the_estimates_route_on_what_the_explorer_mapped(
+    detector: TargetDetector, memory: bool
+) -> None:
+    """A wall the explorer's map holds between the robot and a new estimate: with
+    `route_memory` the estimate's route map is a copy that holds it too (and the route goes round
+    it); without, a new map that has seen nothing, whose route runs straight through. The copy
+    is the route's own: updating it leaves the explorer's map as it was."""
+    from sparkd.models.seeker import Seeker
+
+    (spec,) = make_episodes("vln", "val", 1, seed_offset=8788)
+    pose = np.array([0.0, 0.0, 0.0])
+    s = Seeker(spec.instruction, detector, pose, 90.0, route_memory=memory)
+    m = s.explorer.map
+    xy = m.cell_centres(np.ones_like(m.kept))
+    wall = (np.abs(xy[:, 0] - 2.0) < 0.15) & (np.abs(xy[:, 1]) < 2.0)
+    m._kept.reshape(-1)[wall] = 5.0
+    goal = np.array([4.0, 0.0])
+    route_map = s._route_map(pose, goal)
+    assert route_map is not m
+    assert bool(route_map.kept.any()) == memory
+    route = route_map.route(pose[:2])
+    assert route is not None and np.allclose(route[-1], goal, atol=0.2)
+    detour = float(np.abs(route[:, 1]).max())
+    assert (detour > 1.5) if memory else (detour < 0.3)
+    route_map._kept[...] = 0.0
+    assert int(m.kept.sum()) == int(wall.sum())
