@@ -117,6 +117,7 @@ class EgoMap:
         self._kept = np.zeros((1, 1), np.float32)  # walls and low furniture: kept
         self._tall = np.zeros((1, 1), np.float32)  # of them, wall-high ones (the wall lines)
         self._fading = np.zeros((1, 1), np.float32)  # person-high obstacles: fade
+        self._lines: tuple[tuple[int, int, tuple[int, ...]], np.ndarray] | None = None
         self._stamp: float | None = None
         self._origin = np.zeros(2)
         self._goal = np.zeros(2)
@@ -357,6 +358,10 @@ class EgoMap:
         c = self.cfg
         tall = self._tall > c.occupied
         unknown = ~self.known
+        # the route and the frontier search ask several times per update: grown once per state
+        key = (hash(np.packbits(tall).tobytes()), hash(np.packbits(unknown).tobytes()), tall.shape)
+        if self._lines is not None and self._lines[0] == key:
+            return self._lines[1]
         n_min = max(2, round(c.wall_prior_min_m / c.resolution))
         n_ext = max(1, round(c.wall_lines_m / c.resolution))
         out = np.zeros(tall.shape, bool)
@@ -378,6 +383,8 @@ class EgoMap:
                         break
                     grown |= front
                 out |= grown & unknown
+        out.flags.writeable = False  # shared by the callers of this state
+        self._lines = (key, out)
         return out
 
     def layout_wall_probability(self) -> np.ndarray:

@@ -263,3 +263,19 @@ def test_wall_lines_closing_every_way_are_dropped() -> None:
 def test_an_unknown_layout_source_is_refused() -> None:
     with pytest.raises(ValueError, match="layout_source 'walls'"):
         EgoMap(EgoMapConfig(layout_source="walls", layout_block_p=0.5))
+
+
+def test_wall_lines_follow_the_map_as_it_changes() -> None:
+    """The lines are grown once per map state and asked for many times: a door observed after a
+    first ask stops them there on the next ask, and the grid handed out is not writable."""
+    egomap = _seen_wall_line(seen_gap=False)
+    first = egomap.wall_lines
+    assert egomap.wall_lines is first  # the same state: the same grid
+    assert not first.flags.writeable
+    ys = egomap.cell_centres(first)[:, 1]
+    assert ys.min() < -7.0  # nothing observed below the wall: on to 8 m
+    cells = egomap.cell_centres(np.ones_like(egomap.occupancy))
+    door = (np.abs(cells[:, 0]) < 0.6) & (cells[:, 1] > -3.5) & (cells[:, 1] < -2.5)
+    egomap._add(cells[door], -0.5, egomap._kept)
+    ys = egomap.cell_centres(egomap.wall_lines)[:, 1]
+    assert ys.min() > -2.6  # stopped at the door now observed
