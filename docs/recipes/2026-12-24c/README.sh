@@ -24,3 +24,11 @@ for off in 1760 1860; do
   PLANNER=fast ROUTE_MEMORY=1 WALL_LINES=1 $py docs/recipes/2026-12-24c/vln_eval.py seek 100 $off $V/val_${off}_memlines.json val > $V/val_${off}_memlines.log &
 done
 wait
+$py docs/recipes/2026-12-22/paired_logs.py <(cat $V/val_1760_shipped.log $V/val_1860_shipped.log) \
+  <(cat $V/val_1760_memlines.log $V/val_1860_memlines.log)
+# 08:03 UTC read: shipped 33.0 %, Col 17.0 (ends stop/timeout/contact 93/73/34); route_memory +
+# wall_lines 32.0 %, Col 17.0 (94/72/34). ΔSR -1.0 [-5.0, +3.5], ΔCol +0.0 [-4.5, +4.5]; 9 up,
+# 11 down; 114 of 200 episodes identical. NOT MET: both stay opt-in, no test shot. Unlike s1's
+# (timeouts -30 %), the lines leave the VLN timeouts where they were (73 -> 72). The memlines
+# arm ran ~45 % slower per episode (the explorer's wider map; the lines were then grown up to
+# three times per update, since c54db91 once, same results on 1760..1761).
