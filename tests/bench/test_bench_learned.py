@@ -164,34 +164,26 @@ def test_the_slot_turn_through_components(tmp_path: Path) -> None:
     assert not (tmp_path / "vlm" / "results.jsonl").exists()
 
 
-def test_the_room_recogniser_through_components(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+@pytest.mark.parametrize(
+    ("options", "tags"),
+    [
+        (("SEEK_ROOM_NET",), "seek_room_net"),
+        (("SEEK_ROUTE_MEMORY", "SEEK_WALL_LINES"), "seek_route_memory,seek_wall_lines"),
+    ],
+)
+def test_the_seekers_options_through_components(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, options: tuple[str, ...], tags: str
 ) -> None:
-    """`reasoner.seek_room_net`: the reasoner process loads the shipped room recogniser for its
-    seeker. Test episode 200000 names the lobby; the seeker still reaches the red couch and stops,
-    and the rows name the recogniser."""
-    monkeypatch.setenv("SPARKD_REASONER__SEEK_ROOM_NET", "true")
-    out = tmp_path / "room"
+    """The seeker's opt-in options reach the reasoner process: `reasoner.seek_room_net` (it loads
+    the shipped room recogniser), `reasoner.seek_route_memory` with `reasoner.seek_wall_lines`.
+    Test episode 200000 names the lobby; with each the seeker still reaches the red couch and
+    stops, and the rows name the options."""
+    for option in options:
+        monkeypatch.setenv(f"SPARKD_REASONER__{option}", "true")
+    out = tmp_path / "seek"
     _bench(
         out, "--task", "vln", "--methods", "stream", "--modes", "idealized", "--front-end", "seek"
     )
     (row,) = _check_rows(out, {("vln", "stream", "idealized")})
-    assert row["reasoner"] == "front_end:seek,seek_size_check,seek_room_net"
-    assert row["end_reason"] == "stop" and row["SR"] == 100.0 and row["NE"] <= 3.0
-
-
-def test_the_seekers_map_options_through_components(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    """`reasoner.seek_route_memory` and `reasoner.seek_wall_lines` reach the reasoner process's
-    seeker: with both on it still reaches test episode 200000's red couch and stops, and the rows
-    name both options."""
-    monkeypatch.setenv("SPARKD_REASONER__SEEK_ROUTE_MEMORY", "true")
-    monkeypatch.setenv("SPARKD_REASONER__SEEK_WALL_LINES", "true")
-    out = tmp_path / "maps"
-    _bench(
-        out, "--task", "vln", "--methods", "stream", "--modes", "idealized", "--front-end", "seek"
-    )
-    (row,) = _check_rows(out, {("vln", "stream", "idealized")})
-    assert row["reasoner"] == "front_end:seek,seek_size_check,seek_route_memory,seek_wall_lines"
+    assert row["reasoner"] == f"front_end:seek,seek_size_check,{tags}"
     assert row["end_reason"] == "stop" and row["SR"] == 100.0 and row["NE"] <= 3.0
