@@ -1,4 +1,5 @@
-"""The frontier search on a hand-made own map: nearest first, and the robot's heading as a cost."""
+"""The frontier search on a hand-made own map: nearest first, the robot's heading as a cost, and
+the wall lines."""
 
 from __future__ import annotations
 
@@ -8,15 +9,22 @@ import pytest
 from sparkd.models.explorer import Explorer
 
 
-def _corridor(explorer: Explorer) -> None:
-    """A 1.6 m wide corridor along x with walls on both sides, seen free from x = -2 to 3.5 m:
-    two frontiers, 2 m behind a robot at the origin facing +x and 3.5 m ahead of it."""
+def _corridor(
+    explorer: Explorer, x_from: float = -2.0, x_to: float = 3.5, gap: bool = False
+) -> None:
+    """A 1.6 m wide corridor along x with walls on both sides, seen free from `x_from` to `x_to`:
+    two frontiers, behind a robot at the origin facing +x and ahead of it. With `gap` the walls
+    reach the ceiling (wall-high cells), but the +y wall was never observed over x in [1.5, 2.5):
+    the free cells beside that stretch face unknown cells."""
     m = explorer.map
     m.reset(np.zeros(2), np.zeros(2))
     xy = m.cell_centres(np.ones_like(m.kept))
-    inside = (xy[:, 0] >= -2.0) & (xy[:, 0] <= 3.5)
+    inside = (xy[:, 0] >= x_from) & (xy[:, 0] <= x_to)
     free = inside & (np.abs(xy[:, 1]) < 0.8)
     wall = inside & (np.abs(xy[:, 1]) >= 0.8) & (np.abs(xy[:, 1]) < 1.0)
+    if gap:
+        wall &= ~((xy[:, 1] > 0) & (xy[:, 0] >= 1.5) & (xy[:, 0] < 2.5))
+        m._tall.reshape(-1)[wall] = 5.0
     kept = m._kept.reshape(-1)  # row-major, as cell_centres enumerates the cells
     kept[free] = -5.0
     kept[wall] = 5.0
@@ -73,32 +81,16 @@ def test_a_frontier_cost_hook_moves_the_pick(ahead_cost: float, side: float) -> 
     assert {float(np.sign(p[0])) for p in seen} == {-1.0, 1.0}  # asked about both frontiers
 
 
-def _corridor_with_a_gap(explorer: Explorer) -> None:
-    """The corridor of `_corridor`, seen free from x = -2.5 to 4 m, whose walls reach the ceiling
-    (wall-high cells), but whose +y wall was never observed over x in [1.5, 2.5): the free cells
-    beside that stretch face unknown cells, the nearest frontier (~2 m from the origin, where the
-    inflation leaves them passable; the corridor's ends are 2.5 and 4 m away)."""
-    m = explorer.map
-    m.reset(np.zeros(2), np.zeros(2))
-    xy = m.cell_centres(np.ones_like(m.kept))
-    inside = (xy[:, 0] >= -2.5) & (xy[:, 0] <= 4.0)
-    free = inside & (np.abs(xy[:, 1]) < 0.8)
-    wall = inside & (np.abs(xy[:, 1]) >= 0.8) & (np.abs(xy[:, 1]) < 1.0)
-    gap = wall & (xy[:, 1] > 0) & (xy[:, 0] >= 1.5) & (xy[:, 0] < 2.5)
-    kept, tall = m._kept.reshape(-1), m._tall.reshape(-1)
-    kept[free] = -5.0
-    kept[wall & ~gap] = 5.0
-    tall[wall & ~gap] = 5.0
-
-
 @pytest.mark.parametrize(("lines", "side"), [(False, 1.0), (True, -1.0)])
 def test_wall_lines_drop_a_frontier_that_faces_an_unseen_stretch_of_wall(
     lines: bool, side: float
 ) -> None:
-    """Without the lines the unseen stretch of the +y wall is the nearest frontier; with them the
-    stretch is predicted wall, so the pick is the corridor's end behind the robot (2.5 m)."""
+    """The corridor seen from x = -2.5 to 4 m with the unseen stretch of its +y wall: without the
+    lines that stretch is the nearest frontier (~2 m from the origin, where the inflation leaves
+    its cells passable); with them it is predicted wall, so the pick is the corridor's end behind
+    the robot (2.5 m)."""
     e = Explorer(90.0, wall_lines=lines)
-    _corridor_with_a_gap(e)
+    _corridor(e, x_from=-2.5, x_to=4.0, gap=True)
     assert e.map.layout_blocked().any() == lines
     e.waypoint(np.array([0.0, 0.0, 0.0]), None)
     assert e.frontier is not None
