@@ -36,6 +36,7 @@ planner:
   wall_lines_m: 8.0     # wall_lines: how far a seen wall is taken to go on (m)
   slot_turn: false      # slot goals: turn in place while the slots' intent is back / sharp (seek)
   intent_checkpoint: null  # intent probe folder (null = shipped intent_label, for bridge_label)
+  slot_recovery: false  # slot goals: a stalled robot pressed against a seen obstacle steps off it
   variant: fast         # shipped planner: fast (vector field distilled to width 64) | wide (128)
   checkpoint: null      # planner checkpoint folder (null = the shipped variant)
   critic_checkpoint: null  # safety critic checkpoint folder (null = shipped)

@@ -143,6 +143,9 @@ class PlannerSettings(Section):
     # shipped `intent_label`, which reads the seek front-end's `bridge_label`)
     slot_turn: bool = False
     intent_checkpoint: Path | None = None
+    # slot goals: a stalled robot pressed against a seen obstacle of its own map steps off it
+    # (`sparkd.models.recovery.SlotRecovery`, the point route's recovery without a route)
+    slot_recovery: bool = False
     # the shipped planner to run: "fast" (a vector field of width 64 distilled from the wide
     # one, `sparkd train distill`; the default since 2026-12-23) or "wide" (width 128, the one
     # the bridges were trained against; "default" is its old name); `checkpoint` (a folder)

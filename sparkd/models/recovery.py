@@ -20,7 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sparkd.models.egomap import EgoMap
+from sparkd.models.egomap import EgoMap, EgoMapConfig
 
 
 @dataclass(frozen=True)
@@ -38,8 +38,9 @@ class RecoveryConfig:
     horizon: int = 12  # points per trajectory (the planner's)
 
 
-class StallRecovery:
-    """Per episode: `reset`, then `step(time, pose, egomap)` each plan → (H, 3) override or None."""
+class _StallWatch:
+    """What both recoveries share: the stall test over the robot's own poses and the seen
+    obstacle it is pressed against."""
 
     def __init__(self, cfg: RecoveryConfig | None = None) -> None:
         self.cfg = cfg or RecoveryConfig()
@@ -61,6 +62,22 @@ class StallRecovery:
             return False  # not watched long enough
         _, x1, y1 = self._poses[-1]
         return bool(np.hypot(x1 - x0, y1 - y0) < c.min_progress_m)
+
+    def _away(self, pose: np.ndarray, egomap: EgoMap) -> np.ndarray | None:
+        """Unit vector from the nearest seen obstacle within `escape_m` to the robot, or None."""
+        occ = egomap.cell_centres(egomap.occupancy)
+        if not len(occ):
+            return None
+        v = np.asarray(pose[:2], np.float64)[None] - occ
+        d = np.hypot(*v.T)
+        i = int(np.argmin(d))
+        if d[i] > self.cfg.escape_m or d[i] < 1e-6:
+            return None
+        return np.asarray(v[i] / d[i])
+
+
+class StallRecovery(_StallWatch):
+    """Per episode: `reset`, then `step(time, pose, egomap)` each plan → (H, 3) override or None."""
 
     def step(self, t: float, pose: np.ndarray, egomap: EgoMap) -> np.ndarray | None:
         """The trajectory to execute instead of τ* (robot frame, (H, 3)), or None."""
@@ -85,26 +102,12 @@ class StallRecovery:
             # it first, turned towards the route but never into the obstacle, then the route
             xy = np.asarray(pose[:2], np.float64)
             want = path[min(2, len(path) - 1)] - xy
-            want = want / max(float(np.hypot(*want)), 1e-9)
-            d = want - min(0.0, float(want @ away)) * away + 0.5 * away
-            d = d / max(float(np.hypot(*d)), 1e-9)
+            d = _step_off(want, away)
             k = max(1, round(c.escape_len_m / step))
             esc = xy[None] + d[None] * step * np.arange(1, k + 1)[:, None]
             rest = egomap.route_ahead(np.append(esc[-1], 0.0), step, c.horizon - k)
             path = np.vstack([esc, rest if rest is not None else esc[-1:]])[: c.horizon]
         return _to_robot_frame(pose, path)
-
-    def _away(self, pose: np.ndarray, egomap: EgoMap) -> np.ndarray | None:
-        """Unit vector from the nearest seen obstacle within `escape_m` to the robot, or None."""
-        occ = egomap.cell_centres(egomap.occupancy)
-        if not len(occ):
-            return None
-        v = np.asarray(pose[:2], np.float64)[None] - occ
-        d = np.hypot(*v.T)
-        i = int(np.argmin(d))
-        if d[i] > self.cfg.escape_m or d[i] < 1e-6:
-            return None
-        return np.asarray(v[i] / d[i])
 
     def _person_near(self, pose: np.ndarray, egomap: EgoMap) -> bool:
         people = egomap.cell_centres(egomap.fading)
@@ -112,6 +115,63 @@ class StallRecovery:
             return False
         d = np.hypot(*(people - np.asarray(pose[:2], np.float64)[None]).T)
         return bool(d.min() < self.cfg.person_clear_m)
+
+
+def slot_map(fov_deg: float, pose: np.ndarray) -> EgoMap:
+    """`SlotRecovery`'s own map for one episode: the robot's depth only, no goal, 16 m round the
+    start (as the seek front-end's explorer)."""
+    egomap = EgoMap(EgoMapConfig(fov_deg=fov_deg, margin_m=16.0))
+    xy = np.asarray(pose[:2], np.float64)
+    egomap.reset(xy, xy)
+    return egomap
+
+
+class SlotRecovery(_StallWatch):
+    """The recovery for slot (VLN) goals, which have no route: step off what the robot is
+    pressed against.
+
+    In the seek front-end's timeouts the robot also stands pinned at furniture: the answer says
+    "head left" towards a frontier behind a chair the robot touches, every τ* starts into the
+    chair, and the body (a unicycle that cannot slide along it) stays where it is for the rest of
+    the episode (docs/models.md, 2026-12-24 08:43 UTC). Here, when the robot has moved less than
+    `min_progress_m` in `window_s` and a seen obstacle of its own map lies within `escape_m`, τ*
+    is replaced by a straight step of `escape_len_m` off it: along τ*'s own direction where that
+    does not lead into the obstacle, turned away from it where it does (as `StallRecovery`'s
+    escape). It ends once the robot is clear of `escape_m` or after `hold_s`. A stalled robot that
+    is not pressed against anything is left to the planner (it may be waiting for someone to
+    pass; counted in `refused`). Per episode: `reset`, then `step(time, pose, egomap, plan)`."""
+
+    def step(
+        self, t: float, pose: np.ndarray, egomap: EgoMap, plan: np.ndarray
+    ) -> np.ndarray | None:
+        """The trajectory to execute instead of τ* (`plan`, robot frame (H, 3)), or None."""
+        c = self.cfg
+        self._poses.append((float(t), float(pose[0]), float(pose[1])))
+        fresh = False
+        if t >= self._until - 1e-9:
+            if not self._stalled(t):
+                return None
+            self._until = t + c.hold_s
+            self._poses.clear()  # watch afresh once the escape ends
+            self._poses.append((float(t), float(pose[0]), float(pose[1])))
+            self.triggered += 1
+            fresh = True
+        away = self._away(pose, egomap)
+        if away is None:  # clear of what it was pressed against, or never pressed
+            self._until = -np.inf
+            self.refused += int(fresh)
+            return None
+        yaw = float(pose[2])
+        p = np.asarray(plan, np.float64)[min(2, len(plan) - 1), :2]
+        if float(np.hypot(*p)) < 1e-3:
+            p = np.array([1.0, 0.0])  # a standing τ*: its own heading
+        cy, sy = np.cos(yaw), np.sin(yaw)
+        d = _step_off(np.array([cy * p[0] - sy * p[1], sy * p[0] + cy * p[1]]), away)
+        step = c.speed * c.waypoint_dt
+        k = max(1, round(c.escape_len_m / step))
+        xy = np.asarray(pose[:2], np.float64)
+        esc = _to_robot_frame(pose, xy[None] + d[None] * step * np.arange(1, k + 1)[:, None])
+        return np.vstack([esc, np.repeat(esc[-1:], max(0, c.horizon - k), 0)])[: c.horizon]
 
 
 @dataclass(frozen=True)
@@ -156,6 +216,14 @@ class RouteTurn:
         traj = np.zeros((c.horizon, 3), np.float32)  # stay put, face the waypoint
         traj[:, 2] = err
         return traj
+
+
+def _step_off(want: np.ndarray, away: np.ndarray) -> np.ndarray:
+    """The unit direction of a step off an obstacle: `want` (world, any length) without its part
+    into the obstacle, plus half of `away` (the unit vector from the obstacle to the robot)."""
+    want = want / max(float(np.hypot(*want)), 1e-9)
+    d = want - min(0.0, float(want @ away)) * away + 0.5 * away
+    return np.asarray(d / max(float(np.hypot(*d)), 1e-9))
 
 
 def _to_robot_frame(pose: np.ndarray, path: np.ndarray) -> np.ndarray:

@@ -163,6 +163,7 @@ class PlannerOptions:
     wall_lines_m: float = 8.0
     slot_turn: bool = False
     intent_checkpoint: str | None = None  # None = the shipped intent_label
+    slot_recovery: bool = False  # slot goals: step off what a stalled robot is pressed against
     variant: str = "fast"  # the shipped planner: "fast" or "wide" ("default": wide's old name)
     # Benchmark workers only: under the sim clock, ack a planning tick at once and compute its
     # plan on a thread while the driver steps its world, releasing it before the next tick's
@@ -204,7 +205,7 @@ def main(comp: Component) -> None:
     from sparkd.models.intent import IntentProbe, SlotTurn
     from sparkd.models.obs import MotionHistory
     from sparkd.models.planner import FlowPlanner, PointGoal, SlotGoal
-    from sparkd.models.recovery import RouteTurn, StallRecovery
+    from sparkd.models.recovery import RouteTurn, SlotRecovery, StallRecovery, slot_map
 
     torch.manual_seed(0)  # a model without a shipped checkpoint is the same random one everywhere
 
@@ -239,6 +240,10 @@ def main(comp: Component) -> None:
         else None
     )
     slot_turn_errors = [0]  # slots the probe could not read (counted, logged)
+    # slot goals: the step off an obstacle, on a map of its own (per episode, no goal)
+    slot_rescue = SlotRecovery() if opts.slot_recovery else None
+    slot_egomap: EgoMap | None = None
+    slot_map_episode: str | None = None
     map_episode: str | None = None  # the episode the own map belongs to
     comp.extra_values = lambda: {
         "models_loaded": 1.0,
@@ -256,6 +261,8 @@ def main(comp: Component) -> None:
         "route_turns": float(shim.turns),
         "slot_turns": float(slot_shim.turns if slot_shim is not None else 0),
         "slot_turn_errors": float(slot_turn_errors[0]),
+        "slot_recoveries": float(slot_rescue.triggered if slot_rescue is not None else 0),
+        "slot_recoveries_refused": float(slot_rescue.refused if slot_rescue is not None else 0),
     }
     assert comp.control is not None
     control = comp.control
@@ -288,7 +295,7 @@ def main(comp: Component) -> None:
         now: float, obs: Any, ctl: Any, lat: LatencyModel, got: Any, seed: int
     ) -> PlanTraj | None:
         """One plan on inputs read at tick `now` (everything it touches is the planner's own)."""
-        nonlocal map_episode
+        nonlocal map_episode, slot_egomap, slot_map_episode
         goal: Any = None
         rescue: np.ndarray | None = None
         fallback = False
@@ -342,6 +349,17 @@ def main(comp: Component) -> None:
         except ValueError as e:  # e.g. slots of another shape than this planner's
             log.error("plan failed: %s", e)
             return None
+        if slot_rescue is not None and isinstance(goal, SlotGoal):
+            pose = np.asarray(obs.pose, np.float64)
+            if slot_egomap is None or slot_map_episode != ctl.episode_id:
+                slot_map_episode = ctl.episode_id
+                slot_egomap = slot_map(fov, pose)
+                slot_rescue.reset()
+            slot_egomap.update(depth, pose, float(obs.stamp))
+            off = slot_rescue.step(
+                float(obs.stamp), pose, slot_egomap, res.traj if rescue is None else rescue
+            )
+            rescue = rescue if off is None else off
         measured = wall.now() - t0
         available = now + (measured if comp.sim is None else lat.cost("plan", measured))
         return PlanTraj(

@@ -20,7 +20,14 @@ from sparkd.models.detector import TargetDetector
 from sparkd.models.egomap import EgoMap, EgoMapConfig
 from sparkd.models.intent import SlotTurn
 from sparkd.models.planner import FlowPlanner, PlanResult, PointGoal, SlotGoal, retime
-from sparkd.models.recovery import RecoveryConfig, RouteTurn, StallRecovery, TurnConfig
+from sparkd.models.recovery import (
+    RecoveryConfig,
+    RouteTurn,
+    SlotRecovery,
+    StallRecovery,
+    TurnConfig,
+    slot_map,
+)
 from sparkd.models.room_net import RoomRecogniser
 from sparkd.models.vlm import VlmReasoner
 from sparkd.models.walkers import WalkerWatch, WatchConfig
@@ -186,6 +193,7 @@ def run_vln(
     detector: TargetDetector | None = None,
     slot_turn: SlotTurn | None = None,
     room_net: RoomRecogniser | None = None,
+    slot_recovery: SlotRecovery | None = None,
 ) -> tuple[EpisodeResult, float]:
     """VLN `stream`; returns the result and the early-vs-full heading agreement of its cycles.
 
@@ -200,6 +208,8 @@ def run_vln(
     token is available (the benchmark's rule for every VLM method); False = only the time budget
     ends it. `on_cycle(t, text, n_tokens)`, called at every cycle's start (diagnostics).
     `slot_turn`: the planner's rotation shim for slot goals (`sparkd.models.intent`), reset here.
+    `slot_recovery`: the planner's step off an obstacle the stalled robot is pressed against
+    (`sparkd.models.recovery.SlotRecovery`), on its own map of the robot's depth; reset here.
     """
     from sparkd.runtime.simulator import says_stop
     from sparkd.sim.world import World
@@ -207,6 +217,10 @@ def run_vln(
     world = World(spec)
     if slot_turn is not None:
         slot_turn.reset()
+    own_map = None
+    if slot_recovery is not None:
+        slot_recovery.reset()
+        own_map = slot_map(float(world.settings.sim.fov_deg), world.pose)
     seeker = None
     if detector is not None:
         from sparkd.models.seeker import Seeker
@@ -258,6 +272,10 @@ def run_vln(
                 if slot_turn is not None:
                     turn = slot_turn.step(slots)
                     traj = traj if turn is None else turn
+                if slot_recovery is not None and own_map is not None:
+                    own_map.update(obs.depth, world.pose, t)
+                    off = slot_recovery.step(t, world.pose, own_map, traj)
+                    traj = traj if off is None else off
         world.step(traj)
         tick += 1
         t += world.dt

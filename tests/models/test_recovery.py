@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from sparkd.models.egomap import EgoMap, EgoMapConfig
-from sparkd.models.recovery import RecoveryConfig, RouteTurn, StallRecovery
+from sparkd.models.recovery import RecoveryConfig, RouteTurn, SlotRecovery, StallRecovery
 
 
 def walled_map(person: bool = False) -> EgoMap:
@@ -121,3 +121,40 @@ def test_the_robot_executes_the_shims_turn_in_place() -> None:
     assert np.hypot(*(world.pose[:2] - start[:2])) < 0.02
     err = np.arctan2(*(behind - world.pose[:2])[::-1]) - world.pose[2]
     assert abs((err + np.pi) % (2 * np.pi) - np.pi) < shim.cfg.off_rad
+
+
+def test_a_stalled_robot_pressed_against_a_seen_wall_steps_off_it_with_slot_goals() -> None:
+    """`SlotRecovery` (no route): pressed against the wall at x = 1 with τ* straight into it,
+    the stalled robot steps back off it; along the wall, it keeps τ*'s direction and leaves the
+    wall; a moving or an unpressed robot is left alone, and the step ends once clear."""
+    egomap = walled_map()
+    into = np.zeros((12, 3), np.float32)
+    into[:, 0] = np.linspace(0.1, 1.2, 12)  # τ*: straight ahead (+x, into the wall)
+    pressed = np.array([0.72, 0.0, 0.0])
+    rec, moving = SlotRecovery(), SlotRecovery()
+    outs = [rec.step(0.1 * k, pressed, egomap, into) for k in range(40)]
+    moved = [moving.step(0.1 * k, pressed + [0.0, 0.05 * k, 0.0], egomap, into) for k in range(40)]
+    assert all(o is None for o in moved) and moving.triggered == 0
+    assert all(o is None for o in outs[:30]) and outs[-1] is not None and rec.triggered == 1
+    out = outs[-1]
+    assert out.shape == (RecoveryConfig().horizon, 3)
+    # 0.375 m off the wall, backwards (away from the nearest wall cell's centre, which lies a
+    # little aside)
+    assert out[2, 0] < -0.25 and np.isclose(np.hypot(*out[2, :2]), 0.375)
+    assert np.allclose(out[3:], out[2])  # then it stands there
+    # along the wall (τ* to +y, robot facing +y): τ*'s direction, turned away from the wall
+    along = np.zeros((12, 3), np.float32)
+    along[:, 0] = np.linspace(0.1, 1.2, 12)
+    side = SlotRecovery()
+    pose = np.array([0.72, 0.0, np.pi / 2])
+    out = [side.step(0.1 * k, pose, egomap, along) for k in range(31)][-1]
+    assert out is not None
+    world = np.array([-out[2, 1], out[2, 0]])  # robot frame facing +y -> world
+    assert world[1] > 0.2 and world[0] < -0.1
+    # once clear of the wall (0.6 m from it) the step ends
+    assert rec.step(4.1, np.array([0.4, 0.0, 0.0]), egomap, into) is None
+    # stalled but not pressed (1 m from the wall): the planner keeps its τ*
+    free = SlotRecovery()
+    far = np.array([0.0, 0.0, 0.0])
+    assert all(free.step(0.1 * k, far, egomap, into) is None for k in range(40))
+    assert free.triggered > 0 and free.refused == free.triggered

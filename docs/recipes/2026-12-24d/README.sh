@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Session of 2026-12-24 08:43 UTC. Commands in the order they ran; each declaration or rule was
+# written here, with the time `date` printed, before the run it governs. Val only unless said.
+set -euo pipefail
+py=.venv/bin/python
+V=docs/results/f3_val/2026-12-24d
+T=docs/results/f3_test/2026-12-24d
+mkdir -p $V $T
+
+# 08:46 UTC, a trace (used val 1764, the timeout traced last session; nothing chosen on it):
+# the robot stands at (13.43, 9.52) from t = 14 s to the end (315 s) while the answer says "head
+# left" and τ* is often 1.4-1.7 m long. The world's ESDF there is 0.255 m, the robot's radius
+# 0.25: it is pressed against a blue chair 44 degrees to its left, every τ* starts into the chair,
+# and a unicycle cannot slide along it. s1 has a stall recovery for this (2026-12-15); the slot
+# goals had none. Built: `SlotRecovery` (sparkd/models/recovery.py), the same stall test and
+# step-off rule with s1's constants (RecoveryConfig: 3 s / 0.3 m, a seen obstacle within 0.45 m,
+# a 0.375 m step, hold 2 s), on a map of the planner's own (the robot's depth and pose).
+# 08:48 UTC, smoke on used val episodes: 1764 timeout -> success; 9660..9667 run.
+#   PLANNER=fast SLOT_RECOVERY=1 $py docs/recipes/2026-12-24d/vln_eval.py seek 1 1764 /tmp/v.json val
+
+# 08:50 UTC, DECLARED before either arm runs. VLN `stream` with the seek front-end (the shipped
+# stack, fast planner). Arm B = planner.slot_recovery (SlotRecovery with the constants above);
+# arm A = shipped. Fresh VLN val 1960..2159, 200 paired (no session has used them). Rule (as
+# every one since 2026-12-23): met iff ΔSR >= 0, ΔCol <= 0, and one of the two paired 95 % CIs
+# excludes 0 in the better direction. Met: planner.slot_recovery becomes the default and ONE
+# test shot of arm B on 200000..200199, paired with the shipped arm's test logs of 2026-12-23
+# (docs/results/f3_test/2026-12-23c/test_vln_seek_fast_*.log, 30.0 %). Not met: it stays
+# opt-in, no test shot.
+for off in 1960 2060; do
+  PLANNER=fast $py docs/recipes/2026-12-24d/vln_eval.py seek 100 $off $V/val_${off}_shipped.json val > $V/val_${off}_shipped.log &
+  PLANNER=fast SLOT_RECOVERY=1 $py docs/recipes/2026-12-24d/vln_eval.py seek 100 $off $V/val_${off}_recovery.json val > $V/val_${off}_recovery.log &
+done
+wait
+$py docs/recipes/2026-12-22/paired_logs.py <(cat $V/val_1960_shipped.log $V/val_2060_shipped.log) \
+  <(cat $V/val_1960_recovery.log $V/val_2060_recovery.log)
