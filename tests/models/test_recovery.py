@@ -133,7 +133,10 @@ def test_a_stalled_robot_pressed_against_a_seen_wall_steps_off_it_with_slot_goal
     pressed = np.array([0.72, 0.0, 0.0])
     rec, moving = SlotRecovery(), SlotRecovery()
     outs = [rec.step(0.1 * k, pressed, egomap, into) for k in range(40)]
-    moved = [moving.step(0.1 * k, pressed + [0.0, 0.05 * k, 0.0], egomap, into) for k in range(40)]
+    moved = [
+        moving.step(0.1 * k, pressed + np.array([0.0, 0.05 * k, 0.0]), egomap, into)
+        for k in range(40)
+    ]
     assert all(o is None for o in moved) and moving.triggered == 0
     assert all(o is None for o in outs[:30]) and outs[-1] is not None and rec.triggered == 1
     out = outs[-1]
