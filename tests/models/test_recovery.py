@@ -161,3 +161,41 @@ def test_a_stalled_robot_pressed_against_a_seen_wall_steps_off_it_with_slot_goal
     far = np.array([0.0, 0.0, 0.0])
     assert all(free.step(0.1 * k, far, egomap, into) is None for k in range(40))
     assert free.triggered > 0 and free.refused == free.triggered
+
+
+def test_the_real_robot_pinned_by_its_plan_is_stepped_off_by_the_slot_recovery() -> None:
+    """The real world, robot and depth: a robot told to drive straight ahead for 12 s ends
+    pressed against what lies ahead (the world's clearance is its radius) and stays there. With
+    `SlotRecovery` on its own `slot_map` from then on, it steps off and drives on."""
+    from sparkd.models.recovery import slot_map
+    from sparkd.sim.episodes import make_episodes
+    from sparkd.sim.world import World
+
+    spec = make_episodes("vln", "train", 1, seed_offset=0)[0]
+    ahead = np.zeros((12, 3), np.float32)
+    ahead[:, 0] = np.linspace(0.1, 1.2, 12)  # τ*: 1.2 m straight ahead, every plan
+    ends = {}
+    for on in (False, True):
+        world = World(spec)
+        egomap = slot_map(float(world.settings.sim.fov_deg), world.pose)
+        rec = SlotRecovery()
+        t, traj, pinned = 0.0, ahead, None
+        for tick in range(600):  # 30 s
+            if tick % 2 == 0:  # plans every 0.1 s, as the planner
+                o = world.observe()
+                egomap.update(o.depth, world.pose, t)
+                traj = ahead.copy()
+                if tick == 240:  # 12 s
+                    pinned = world.pose
+                if on and tick >= 240:
+                    off = rec.step(t, world.pose, egomap, traj)
+                    traj = traj if off is None else off
+            world.step(traj)
+            t += world.dt
+        assert not world.done
+        assert pinned is not None
+        radius = world.robot.settings.radius
+        assert float(world.esdf(pinned[None, :2])[0]) < radius + 0.01  # pressed at 12 s
+        ends[on] = (float(np.hypot(*(world.pose[:2] - pinned[:2]))), rec.triggered)
+    assert ends[False][0] < 0.01  # without: it stays where it was pinned
+    assert ends[True][0] > 1.0 and ends[True][1] >= 1  # with: stepped off, and on its way

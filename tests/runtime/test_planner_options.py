@@ -27,6 +27,7 @@ def test_options_come_from_the_config_the_component_is_given() -> None:
         "planner.layout_block_p": 0.5,
         "planner.layout_source": "wall_lines",
         "planner.wall_lines_m": 6.0,
+        "planner.slot_recovery": True,
     }
     cfg = resolve_config(overrides=over).model_dump(mode="json")
     opts = PlannerOptions.from_config(cfg)
@@ -34,6 +35,7 @@ def test_options_come_from_the_config_the_component_is_given() -> None:
     assert (opts.period_s, opts.max_slot_age_s) == (0.2, 1.5)
     assert not opts.route and not opts.recovery
     assert (opts.layout_block_p, opts.layout_source, opts.wall_lines_m) == (0.5, "wall_lines", 6.0)
+    assert opts.slot_recovery and not PlannerOptions().slot_recovery  # opt-in
     assert PlannerOptions.from_config({}) == PlannerOptions()
 
 
