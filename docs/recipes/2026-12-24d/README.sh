@@ -33,3 +33,10 @@ done
 wait
 $py docs/recipes/2026-12-22/paired_logs.py <(cat $V/val_1960_shipped.log $V/val_2060_shipped.log) \
   <(cat $V/val_1960_recovery.log $V/val_2060_recovery.log)
+# 10:02 UTC read: shipped 37.0 %, Col 11.5 (ends stop/timeout/contact 94/83/23); slot_recovery
+# 37.0 %, Col 13.0 (97/77/26). ΔSR +0.0 [-3.5, +3.5], ΔCol +1.5 [+0.0, +3.5]; 6 up, 6 down.
+# NOT MET: planner.slot_recovery stays opt-in, no test shot. The recovery stepped the robot off
+# 116 times in 64 episodes (153 more stalls were not pressed). Of those 64, 52 were shipped
+# timeouts: 42 still time out, 7 end in a stop, 3 in a contact; the other 136 episodes are
+# identical in both arms. Freed from the furniture, the robot still does not find the target in
+# its time budget.
