@@ -40,3 +40,18 @@ $py docs/recipes/2026-12-22/paired_logs.py <(cat $V/val_1960_shipped.log $V/val_
 # timeouts: 42 still time out, 7 end in a stop, 3 in a contact; the other 136 episodes are
 # identical in both arms. Freed from the furniture, the robot still does not find the target in
 # its time budget.
+
+# 10:05 UTC, DECLARED before either arm runs. Timeouts are the largest share of the failures
+# (83 of 200 above), and freed robots still time out, so: does a faster slot-goal pace (1.3, as
+# s1's point_pace; 2026-12-21 with the wide planner +2.1 [-4.2, +8.3] over 240, not adopted)
+# help with the fast planner? Arm B = SLOT_PACE=1.3, arm A = shipped (1.0). Fresh VLN val
+# 2160..2279, 120 paired. Rule as above (ΔSR >= 0, ΔCol <= 0, one CI excluding 0 in the better
+# direction). Met: the pace is proposed as the default, to be confirmed with one test shot in
+# the next session (this session has no time left for it). Not met: stays 1.0.
+for off in 2160 2220; do
+  PLANNER=fast $py docs/recipes/2026-12-24d/vln_eval.py seek 60 $off $V/val_${off}_pace10.json val > $V/val_${off}_pace10.log &
+  PLANNER=fast SLOT_PACE=1.3 $py docs/recipes/2026-12-24d/vln_pace.py seek 60 $off $V/val_${off}_pace13.json val > $V/val_${off}_pace13.log &
+done
+wait
+$py docs/recipes/2026-12-22/paired_logs.py <(cat $V/val_2160_pace10.log $V/val_2220_pace10.log) \
+  <(cat $V/val_2160_pace13.log $V/val_2220_pace13.log)
