@@ -14,10 +14,11 @@ pytestmark = pytest.mark.slow
 
 
 def test_the_slot_recovery_reaches_the_planner_process(tmp_path: Path) -> None:
-    """On val episode 1764 with the seek front-end the robot drives into furniture more than
-    once (the in-process trace of 2026-12-24 stands against a chair from 14 s to the end). With
-    `planner.slot_recovery` the planner process steps it off, so the same episode is driven
-    differently, and its row names the option."""
+    """Val episode 1764 with the seek front-end, through the processes (the planner's noise is
+    seeded by the row's id, so the path is not the in-process one): the shipped robot drives into
+    furniture and ends the episode pressed against it (the world's clearance there is its
+    radius). With `planner.slot_recovery` the planner process steps it off, so the same episode
+    is driven differently, and its row names the option."""
     rows = {}
     for name, env in (("off", {}), ("on", {"SPARKD_PLANNER__SLOT_RECOVERY": "true"})):
         cmd = [sys.executable, "-m", "sparkd", "bench", "--out", str(tmp_path / name), "--json",
