@@ -63,6 +63,20 @@ class _StallWatch:
         _, x1, y1 = self._poses[-1]
         return bool(np.hypot(x1 - x0, y1 - y0) < c.min_progress_m)
 
+    def _watch(self, t: float, pose: np.ndarray) -> bool | None:
+        """Record the pose; None while no recovery runs, True when one starts now (a stall was
+        detected), False while one started earlier holds (up to `hold_s`)."""
+        self._poses.append((float(t), float(pose[0]), float(pose[1])))
+        if t < self._until - 1e-9:
+            return False
+        if not self._stalled(t):
+            return None
+        self._until = t + self.cfg.hold_s
+        self._poses.clear()  # watch afresh once the recovery ends
+        self._poses.append((float(t), float(pose[0]), float(pose[1])))
+        self.triggered += 1
+        return True
+
     def _away(self, pose: np.ndarray, egomap: EgoMap) -> np.ndarray | None:
         """Unit vector from the nearest seen obstacle within `escape_m` to the robot, or None."""
         occ = egomap.cell_centres(egomap.occupancy)
@@ -82,14 +96,8 @@ class StallRecovery(_StallWatch):
     def step(self, t: float, pose: np.ndarray, egomap: EgoMap) -> np.ndarray | None:
         """The trajectory to execute instead of τ* (robot frame, (H, 3)), or None."""
         c = self.cfg
-        self._poses.append((float(t), float(pose[0]), float(pose[1])))
-        if t >= self._until - 1e-9:
-            if not self._stalled(t):
-                return None
-            self._until = t + c.hold_s
-            self._poses.clear()  # watch afresh once the recovery ends
-            self._poses.append((float(t), float(pose[0]), float(pose[1])))
-            self.triggered += 1
+        if self._watch(t, pose) is None:
+            return None
         step = c.speed * c.waypoint_dt
         path = egomap.route_ahead(pose, step, c.horizon)
         away = self._away(pose, egomap)
@@ -146,16 +154,9 @@ class SlotRecovery(_StallWatch):
     ) -> np.ndarray | None:
         """The trajectory to execute instead of τ* (`plan`, robot frame (H, 3)), or None."""
         c = self.cfg
-        self._poses.append((float(t), float(pose[0]), float(pose[1])))
-        fresh = False
-        if t >= self._until - 1e-9:
-            if not self._stalled(t):
-                return None
-            self._until = t + c.hold_s
-            self._poses.clear()  # watch afresh once the escape ends
-            self._poses.append((float(t), float(pose[0]), float(pose[1])))
-            self.triggered += 1
-            fresh = True
+        fresh = self._watch(t, pose)
+        if fresh is None:
+            return None
         away = self._away(pose, egomap)
         if away is None:  # clear of what it was pressed against, or never pressed
             self._until = -np.inf

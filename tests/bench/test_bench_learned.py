@@ -138,21 +138,28 @@ def test_the_seek_front_end_through_components(tmp_path: Path) -> None:
     assert p.returncode == 2 and "front_end:seek" in p.stderr
 
 
+def _seek_val_rows(tmp_path: Path, offset: int, arms: dict[str, dict[str, str]]) -> dict:  # type: ignore[type-arg]
+    """One val VLN episode (`stream`, Idealized, the seek front-end) per arm, each with its own
+    environment variables: the arm's row."""
+    rows = {}
+    for name, env in arms.items():
+        cmd = [sys.executable, "-m", "sparkd", "bench", "--out", str(tmp_path / name), "--json",
+               "--no-progress", "--episodes", "1", "--split", "val", "--seed-offset", str(offset),
+               "--task", "vln", "--methods", "stream", "--modes", "idealized",
+               "--front-end", "seek"]  # fmt: skip
+        p = subprocess.run(
+            cmd, capture_output=True, text=True, timeout=400, check=False, env={**os.environ, **env}
+        )
+        assert p.returncode == 0, p.stderr[-3000:]
+        (rows[name],) = _check_rows(tmp_path / name, {("vln", "stream", "idealized")})
+    return rows
+
+
 def test_the_slot_turn_through_components(tmp_path: Path) -> None:
     """`planner.slot_turn`: the planner process turns in place while the slots' intent is "back"
     or "sharp left / right". On val episode 9741 the seeker's first answers say "sharp left", so
     the same episode is driven differently with the shim on, and its row names the shim."""
-    rows = {}
-    for name, env in (("off", {}), ("on", {"SPARKD_PLANNER__SLOT_TURN": "true"})):
-        cmd = [sys.executable, "-m", "sparkd", "bench", "--out", str(tmp_path / name), "--json",
-               "--no-progress", "--episodes", "1", "--split", "val", "--seed-offset", "9741",
-               "--task", "vln", "--methods", "stream", "--modes", "idealized",
-               "--front-end", "seek"]  # fmt: skip
-        p = subprocess.run(
-            cmd, capture_output=True, text=True, timeout=300, check=False, env={**os.environ, **env}
-        )
-        assert p.returncode == 0, p.stderr[-3000:]
-        (rows[name],) = _check_rows(tmp_path / name, {("vln", "stream", "idealized")})
+    rows = _seek_val_rows(tmp_path, 9741, {"off": {}, "on": {"SPARKD_PLANNER__SLOT_TURN": "true"}})
     assert rows["off"]["planner"] == "fast" and rows["on"]["planner"] == "fast,slot_turn"
     assert rows["on"]["trace_hash"] != rows["off"]["trace_hash"]
     # with the VLM's own answers the shipped probe does not apply: refused before anything runs
@@ -162,6 +169,18 @@ def test_the_slot_turn_through_components(tmp_path: Path) -> None:
     p = subprocess.run(cmd, capture_output=True, text=True, timeout=300, check=False, env=env)
     assert p.returncode != 0 and "needs reasoner.front_end seek" in p.stderr
     assert not (tmp_path / "vlm" / "results.jsonl").exists()
+
+
+def test_the_slot_recovery_through_components(tmp_path: Path) -> None:
+    """`planner.slot_recovery`. Val episode 1764 through the processes (the planner's noise is
+    seeded by the row's id, so the path is not the in-process one): the shipped robot drives into
+    furniture and ends the episode pressed against it (the world's clearance there is its
+    radius). With the option the planner process steps it off, so the same episode is driven
+    differently, and its row names the option."""
+    on = {"SPARKD_PLANNER__SLOT_RECOVERY": "true"}
+    rows = _seek_val_rows(tmp_path, 1764, {"off": {}, "on": on})
+    assert rows["off"]["planner"] == "fast" and rows["on"]["planner"] == "fast,slot_recovery"
+    assert rows["on"]["trace_hash"] != rows["off"]["trace_hash"]
 
 
 @pytest.mark.parametrize(
