@@ -1,4 +1,5 @@
-"""Stall recovery for the point-goal planner: follow the own-map route when the robot stops.
+"""Stall recovery for the point-goal planner: follow the own-map route when the robot stops
+(`StallRecovery`; `SlotRecovery` is its step off an obstacle for slot goals, which have no route).
 
 The learned planner keeps its distance from obstacles, so in front of a passage narrower than it
 likes (a gap between a table and a wall, a door beside a cabinet) or with the route behind it
