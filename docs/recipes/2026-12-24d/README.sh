@@ -55,3 +55,8 @@ done
 wait
 $py docs/recipes/2026-12-22/paired_logs.py <(cat $V/val_2160_pace10.log $V/val_2220_pace10.log) \
   <(cat $V/val_2160_pace13.log $V/val_2220_pace13.log)
+# 10:58 UTC read: pace 1.0 30.0 %, Col 16.7 (ends stop/timeout/contact 51/49/20); pace 1.3
+# 27.5 %, Col 19.2 (53/44/23). ΔSR -2.5 [-10.8, +5.8], ΔCol +2.5 [-6.7, +12.5]; 11 up, 14 down.
+# NOT MET: the slot pace stays 1.0. As with the recovery, fewer timeouts (49 -> 44) but as many
+# more stops and contacts as successes lost: reaching more ground faster does not find the
+# target more often.
