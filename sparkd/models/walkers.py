@@ -58,6 +58,8 @@ class WatchConfig:
     # escapes beside the flow's candidates: straight lines at these headings (deg, robot frame)
     escape_headings: tuple[float, ...] = (0, 30, -30, 60, -60, 90, -90, 120, -120, 150, -150, 180)
     escape_speeds: tuple[float, ...] = (0.5, 1.0)  # m/s
+    escape_stand: bool = True  # standing is an escape (False, with no headings: the flow's own
+    # unvetoed candidates are the only options, a re-pick that never leaves the plan's way)
     turn_rate: float = 1.2  # rad/s the robot turns in place before it drives (w_max 1.5)
     wall_m: float = 0.35  # an escape passing this near a seen wall or furniture is left out
 
@@ -184,7 +186,8 @@ class WalkerWatch:
         c = self.cfg
         h = c.horizon
         t = (np.arange(h) + 1) * c.waypoint_dt  # (H,)
-        trajs, driven = [np.zeros((h, 3))], [np.zeros((h, 2))]
+        trajs = [np.zeros((h, 3))] if c.escape_stand else []
+        driven = [np.zeros((h, 2))] if c.escape_stand else []
         for deg in c.escape_headings:
             th = np.radians(deg)
             d = np.array([np.cos(th), np.sin(th)])
@@ -193,6 +196,8 @@ class WalkerWatch:
                 line = (v * t)[:, None] * d[None]
                 trajs.append(np.concatenate([line, np.full((h, 1), th)], 1))
                 driven.append((v * late)[:, None] * d[None])
+        if not trajs:
+            return np.zeros((0, h, 3), np.float32), np.zeros((0, h, 2))
         tr, dr = np.stack(trajs), np.stack(driven)
         if egomap is not None:
             cs, sn = np.cos(pose[2]), np.sin(pose[2])
@@ -229,7 +234,9 @@ class WalkerWatch:
         options = np.concatenate([flow, esc]) if len(esc) else flow
         if not len(options):
             return None
-        clear = np.concatenate([self.clearance(flow, pose, t), self.clearance(driven, pose, t)])
+        clear = self.clearance(flow, pose, t)
+        if len(esc):
+            clear = np.concatenate([clear, self.clearance(driven, pose, t)])
         k = max(1, min(options.shape[1], round(c.horizon_s / c.waypoint_dt))) - 1
         ends = np.concatenate([flow[:, k, :2], driven[:, k]]) if len(esc) else flow[:, k, :2]
         n = float(np.hypot(*goal))

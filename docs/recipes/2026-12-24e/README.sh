@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Session of 2026-12-24 11:31 UTC. Commands in the order they ran; each declaration or rule was
+# written here, with the time `date` printed, before the run it governs. Val only unless said.
+set -euo pipefail
+py=.venv/bin/python
+V=docs/results/f3_val/2026-12-24e
+T=docs/results/f3_test/2026-12-24e
+mkdir -p $V $T
+
+# 11:33 UTC, a diagnostic on USED val 8060..8179 (the block of the privileged bounds of
+# 2026-12-23c / 2026-12-24b; nothing chosen on it): the wall-lines rule's own SR there, against
+# the perfect doors-closed wall-line bound (+12.5 on these episodes). Result: shipped 55.0 ->
+# lines 65.0 (+10.0 [+1.7, +18.3]), Col 27.5 -> 24.2: the rule gets most of the perfect lines'
+# worth on this block, so the lines' accuracy is not what is left.
+for off in 8060 8120; do
+  $py docs/recipes/2026-12-24/pn_layout.py 60 $off $V/val_${off}_lines.json val layout=10 block=0.5 source=wall_lines > $V/val_${off}_lines.log &
+done; wait
+
+# 11:41 UTC, built: `WatchConfig(escape_stand=False)`; with `escape_headings=()` the walker
+# watch only re-picks among the flow's own unvetoed candidates (no standing, no fan of escapes).
+# A screen on the same USED episodes: lines + that re-pick with a 2 s memory of the walkers seen
+# (keep_s = 2.0, the seen-teacher bound's memory, fixed before the screen). Result against the
+# lines alone: SR 65.0 -> 68.3 (+3.3 [-5.0, +11.7]), Col 24.2 -> 16.7 (-7.5 [-14.2, -0.8]),
+# timeouts 14 -> 20. A screen on used episodes, not a decision.
+for off in 8060 8120; do
+  $py docs/recipes/2026-12-24e/pn_memory.py 60 $off $V/val_${off}_mem.json val lines=1 memory=1 > $V/val_${off}_mem.log &
+done; wait
+
+# 11:51 UTC, DECLARED before either arm runs. PointNav s1 (the shipped stack, fast planner).
+# Arm B = the wall lines (block 0.5, cost 10) + the walker memory re-pick (keep 2 s, flow
+# candidates only); arm A = shipped. Fresh PointNav val 9390..9629, 240 paired (no session has
+# used them). Rule (as every one since 2026-12-23): met iff ΔSR >= 0, ΔCol <= 0, and one of the
+# two paired 95 % CIs excludes 0 in the better direction. Met: arm B becomes s1's default (in
+# `sparkd` and the daemon's planner) and ONE test shot of arm B on 200000..200199, paired with
+# the shipped test rows of 2026-12-23b (docs/results/f3_test/2026-12-23b/test_s1_fast.json,
+# 67.0 %). Not met: both stay opt-in, no test shot.
+for off in 9390 9510; do
+  $py docs/recipes/2026-12-24e/pn_memory.py 120 $off $V/val_${off}_base.json val > $V/val_${off}_base.log &
+  $py docs/recipes/2026-12-24e/pn_memory.py 120 $off $V/val_${off}_mem.json val lines=1 memory=1 > $V/val_${off}_mem.log &
+done; wait
+python3 docs/recipes/2026-12-24e/pair.py $V/val_9390_base.json,$V/val_9510_base.json $V/val_9390_mem.json,$V/val_9510_mem.json
