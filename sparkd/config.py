@@ -146,6 +146,12 @@ class PlannerSettings(Section):
     # slot goals: a stalled robot pressed against a seen obstacle of its own map steps off it
     # (`sparkd.models.recovery.SlotRecovery`, the point route's recovery without a route)
     slot_recovery: bool = False
+    # point goals with route: a memory of the walkers the camera saw (`sparkd.models.walkers`,
+    # tracks kept `walker_keep_s` after last seen); when τ* passes within 0.9 m of one's
+    # prediction in the next 2 s, the flow's unvetoed candidate that keeps clear and gets
+    # furthest towards the goal replaces it (no escapes off the plan's way)
+    walker_memory: bool = False
+    walker_keep_s: float = Field(default=2.0, gt=0)
     # the shipped planner to run: "fast" (a vector field of width 64 distilled from the wide
     # one, `sparkd train distill`; the default since 2026-12-23) or "wide" (width 128, the one
     # the bridges were trained against; "default" is its old name); `checkpoint` (a folder)

@@ -349,7 +349,7 @@ def models_in_use() -> dict[str, str]:
     """The models the learned methods' processes load, from the resolved config (file and
     `SPARKD_PLANNER__*` / `SPARKD_REASONER__*` variables). planner: "default", "fast" or
     "checkpoint:PATH", then the shims that are on ("turn", "slot_turn" or "slot_turn:PATH" for
-    another intent probe, "slot_recovery"), comma-separated; reasoner: "shipped", or the checkpoints that replace the shipped ones
+    another intent probe, "slot_recovery", "wall_lines", "walker_memory"), comma-separated; reasoner: "shipped", or the checkpoints that replace the shipped ones
     ("vlm:PATH", "hf:PATH", "bridge:PATH", "meanpool:PATH", "front_end:seek", "detector:PATH",
     "seek_size_check", "seek_turn_clamp_deg:DEG", "seek_room_net" or "seek_room_net:PATH",
     "seek_route_memory", "seek_wall_lines", comma-separated)."""
@@ -384,6 +384,10 @@ def models_in_use() -> dict[str, str]:
         planner.append("slot_turn" if probe is None else f"slot_turn:{probe}")
     if p.slot_recovery:
         planner.append("slot_recovery")
+    if p.route and p.layout_source == "wall_lines":
+        planner.append("wall_lines")
+    if p.route and p.walker_memory:
+        planner.append("walker_memory")
     return {"planner": ",".join(planner), "reasoner": ",".join(parts) or "shipped"}
 
 

@@ -64,6 +64,12 @@ class WatchConfig:
     wall_m: float = 0.35  # an escape passing this near a seen wall or furniture is left out
 
 
+def memory_config(keep_s: float = 2.0) -> WatchConfig:
+    """The walker memory of `s1` (`planner.walker_memory`): tracks kept `keep_s` after they were
+    last seen, used only to re-pick among the flow's own unvetoed candidates (no escapes)."""
+    return WatchConfig(escape_headings=(), escape_stand=False, keep_s=keep_s)
+
+
 @dataclass
 class Track:
     xy: np.ndarray  # (2,) last seen centre, world

@@ -164,6 +164,8 @@ class PlannerOptions:
     slot_turn: bool = False
     intent_checkpoint: str | None = None  # None = the shipped intent_label
     slot_recovery: bool = False  # slot goals: step off what a stalled robot is pressed against
+    walker_memory: bool = False  # point route: re-pick τ* clear of the walkers seen
+    walker_keep_s: float = 2.0  # …kept this long after they were last seen
     variant: str = "fast"  # the shipped planner: "fast" or "wide" ("default": wide's old name)
     # Benchmark workers only: under the sim clock, ack a planning tick at once and compute its
     # plan on a thread while the driver steps its world, releasing it before the next tick's
@@ -204,8 +206,9 @@ def main(comp: Component) -> None:
     from sparkd.models.egomap import EgoMap, EgoMapConfig
     from sparkd.models.intent import IntentProbe, SlotTurn
     from sparkd.models.obs import MotionHistory
-    from sparkd.models.planner import FlowPlanner, PointGoal, SlotGoal
+    from sparkd.models.planner import FlowPlanner, PointGoal, SlotGoal, retime
     from sparkd.models.recovery import RouteTurn, SlotRecovery, StallRecovery, slot_map
+    from sparkd.models.walkers import WalkerWatch, memory_config
 
     torch.manual_seed(0)  # a model without a shipped checkpoint is the same random one everywhere
 
@@ -233,6 +236,8 @@ def main(comp: Component) -> None:
         )
     )
     stall = StallRecovery()  # per episode with the map
+    # point route: the walkers seen, for a re-pick of τ* (per episode with the map)
+    watch = WalkerWatch(memory_config(opts.walker_keep_s)) if opts.walker_memory else None
     shim = RouteTurn()  # per episode with the map
     slot_shim = (
         SlotTurn(IntentProbe.load(opts.intent_checkpoint or asset_dir("intent_label")))
@@ -263,6 +268,8 @@ def main(comp: Component) -> None:
         "slot_turn_errors": float(slot_turn_errors[0]),
         "slot_recoveries": float(slot_rescue.triggered if slot_rescue is not None else 0),
         "slot_recoveries_refused": float(slot_rescue.refused if slot_rescue is not None else 0),
+        "walker_dangers": float(watch.dangers if watch is not None else 0),
+        "walker_repicks": float(watch.replaced if watch is not None else 0),
     }
     assert comp.control is not None
     control = comp.control
@@ -298,6 +305,7 @@ def main(comp: Component) -> None:
         nonlocal map_episode, slot_egomap, slot_map_episode
         goal: Any = None
         rescue: np.ndarray | None = None
+        routed = False  # a point goal along the own map's route (the map is this plan's)
         fallback = False
         slot_cycle, slot_k, slot_age = -1, -1, 0.0
         if ctl.method in POINT_METHODS and ctl.goal is not None:
@@ -309,7 +317,10 @@ def main(comp: Component) -> None:
                     egomap.reset(pose[:2], target)
                     stall.reset()
                     shim.reset()
+                    if watch is not None:
+                        watch.reset()
                 egomap.update(np.asarray(obs.depth, np.float32), pose, float(obs.stamp))
+                routed = True
                 target = egomap.waypoint(pose)
                 if use_recovery:
                     rescue = stall.step(float(obs.stamp), pose, egomap)
@@ -349,6 +360,16 @@ def main(comp: Component) -> None:
         except ValueError as e:  # e.g. slots of another shape than this planner's
             log.error("plan failed: %s", e)
             return None
+        if watch is not None and routed and isinstance(goal, PointGoal):
+            # as `run_pointnav`: the tracks follow every plan; a re-pick gives way to a rescue
+            pose = np.asarray(obs.pose, np.float64)
+            watch.update(egomap, pose[:2], float(obs.stamp))
+            cands = retime(res.candidates, planner.point_pace)
+            pick = watch.choose(
+                res.traj, cands, res.scores, pose, float(obs.stamp), goal.xy, egomap
+            )
+            if pick is not None and rescue is None:
+                rescue = pick
         if slot_rescue is not None and isinstance(goal, SlotGoal):
             pose = np.asarray(obs.pose, np.float64)
             if slot_egomap is None or slot_map_episode != ctl.episode_id:

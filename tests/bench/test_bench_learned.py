@@ -183,6 +183,26 @@ def test_the_slot_recovery_through_components(tmp_path: Path) -> None:
     assert rows["on"]["trace_hash"] != rows["off"]["trace_hash"]
 
 
+def test_the_walker_memory_through_components(tmp_path: Path) -> None:
+    """`planner.walker_memory`: the planner process tracks the walkers its camera saw and
+    re-picks τ* among the flow's own candidates when τ* runs into one's prediction. On val
+    PointNav episode 8064 a walker crosses the robot's way, so the same episode is driven
+    differently with the option (both reach the goal), and the row names it."""
+    rows = {}
+    for name, env in {"off": {}, "on": {"SPARKD_PLANNER__WALKER_MEMORY": "true"}}.items():
+        cmd = [sys.executable, "-m", "sparkd", "bench", "--out", str(tmp_path / name), "--json",
+               "--no-progress", "--episodes", "1", "--split", "val", "--seed-offset", "8064",
+               "--task", "pointnav", "--methods", "s1", "--modes", "idealized"]  # fmt: skip
+        p = subprocess.run(
+            cmd, capture_output=True, text=True, timeout=300, check=False, env={**os.environ, **env}
+        )
+        assert p.returncode == 0, p.stderr[-3000:]
+        (rows[name],) = _check_rows(tmp_path / name, {("pointnav", "s1", "idealized")})
+    assert rows["off"]["planner"] == "fast" and rows["on"]["planner"] == "fast,walker_memory"
+    assert rows["on"]["trace_hash"] != rows["off"]["trace_hash"]
+    assert rows["off"]["SR"] == rows["on"]["SR"] == 100.0
+
+
 @pytest.mark.parametrize(
     ("options", "tags"),
     [

@@ -6,7 +6,7 @@ import numpy as np
 from depth_frames import F, frame
 
 from sparkd.models.egomap import EgoMap
-from sparkd.models.walkers import WalkerWatch, WatchConfig
+from sparkd.models.walkers import WalkerWatch, WatchConfig, memory_config
 
 
 def person(depth: float, lateral: float = 0.0, width: float = 0.5) -> tuple[int, int, float, float]:
@@ -93,6 +93,40 @@ def test_a_vetoed_candidate_is_not_an_option() -> None:
     same = cands[:1].repeat(3, axis=0)
     got = watch.choose(same[0], same, np.zeros(3), pose, 0.9, goal)
     assert got is not None and np.allclose(got, 0.0)
+
+
+def test_the_walker_memory_only_re_picks_among_the_flows_unvetoed_candidates() -> None:
+    """`memory_config` (`planner.walker_memory`): no escapes, not even standing. A walker seen
+    coming at the robot and then out of view is still avoided within `keep_s`; when no unvetoed
+    candidate keeps clear, the clearest one replaces τ* only if it gains `gain_m`."""
+    pose = np.array([0.0, 0.0, 0.0])
+    frames = [frame([person(3.0 - 0.05 * k)]) for k in range(10)] + [frame([])] * 5
+    watch = watched(frames, pose)
+    watch.cfg = memory_config(keep_s=2.0)
+    assert len(watch.escapes(pose)[0]) == 0
+    cands = straight_and_aside()
+    goal = np.array([5.0, 0.0])
+    t = 1.4  # the walker was last seen 0.5 s ago, out of view since
+    assert float(watch.clearance(cands[:1], pose, t)[0]) < watch.cfg.danger_m
+    got = watch.choose(cands[0], cands, np.array([0.0, 0.0, -2.0]), pose, t, goal)
+    assert got is not None and np.allclose(got, cands[1])  # the left one; far right is vetoed
+    # every candidate runs into the walker alike: nothing gains, τ* stays (no standing)
+    same = cands[:1].repeat(3, axis=0)
+    assert watch.choose(same[0], same, np.zeros(3), pose, t, goal) is None
+    # all vetoed: nothing to re-pick
+    assert watch.choose(cands[0], cands, np.full(3, -2.0), pose, t, goal) is None
+    # still remembered 1.5 s after it was last seen (the memory is 2 s), forgotten after that
+    egomap = EgoMap()
+    egomap.reset(pose[:2], np.array([8.0, 0.0]))
+    egomap.update(frame([]), pose, 2.4)
+    watch.update(egomap, pose[:2], 2.4)
+    assert len(watch.movers()) == 1
+    assert watch.choose(cands[0], cands, np.zeros(3), pose, 2.4, goal) is not None
+    egomap.update(frame([]), pose, 3.5)
+    watch.update(egomap, pose[:2], 3.5)
+    assert (
+        watch.tracks == [] and watch.choose(cands[0], cands, np.zeros(3), pose, 3.5, goal) is None
+    )
 
 
 def test_escapes_keep_off_seen_walls_and_model_the_turn() -> None:

@@ -28,6 +28,8 @@ def test_options_come_from_the_config_the_component_is_given() -> None:
         "planner.layout_source": "wall_lines",
         "planner.wall_lines_m": 6.0,
         "planner.slot_recovery": True,
+        "planner.walker_memory": True,
+        "planner.walker_keep_s": 1.5,
     }
     cfg = resolve_config(overrides=over).model_dump(mode="json")
     opts = PlannerOptions.from_config(cfg)
@@ -36,6 +38,7 @@ def test_options_come_from_the_config_the_component_is_given() -> None:
     assert not opts.route and not opts.recovery
     assert (opts.layout_block_p, opts.layout_source, opts.wall_lines_m) == (0.5, "wall_lines", 6.0)
     assert opts.slot_recovery and not PlannerOptions().slot_recovery  # opt-in
+    assert (opts.walker_memory, opts.walker_keep_s) == (True, 1.5)
     assert PlannerOptions.from_config({}) == PlannerOptions()
 
 
@@ -44,6 +47,8 @@ def test_a_bad_layout_source_or_threshold_is_refused_by_the_config() -> None:
         resolve_config(overrides={"planner.layout_source": "walls"})
     with pytest.raises(ConfigError, match="layout_block_p"):
         resolve_config(overrides={"planner.layout_block_p": 1.5})
+    with pytest.raises(ConfigError, match="walker_keep_s"):
+        resolve_config(overrides={"planner.walker_keep_s": 0})
 
 
 def test_a_planner_checkpoint_is_taken_from_the_config_and_checked(tmp_path: Path) -> None:
