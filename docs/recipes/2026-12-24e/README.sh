@@ -39,3 +39,23 @@ for off in 9390 9510; do
   $py docs/recipes/2026-12-24e/pn_memory.py 120 $off $V/val_${off}_mem.json val lines=1 memory=1 > $V/val_${off}_mem.log &
 done; wait
 python3 docs/recipes/2026-12-24e/pair.py $V/val_9390_base.json,$V/val_9510_base.json $V/val_9390_mem.json,$V/val_9510_mem.json
+# Result (12:26 UTC), fresh val 9390..9629, 240 paired, B - A:
+#   SR 66.2 -> 70.0, +3.8 [-2.9, +10.4]; Col 17.5 -> 12.9, -4.6 [-9.2, +0.0]
+#   (the Col CI's upper end is exactly 0.0: 3.3 % of the bootstrap means are >= 0);
+#   ends stop / timeout / contact 155 / 43 / 42 -> 168 / 41 / 31; flips 36 up, 27 down.
+# NOT MET: ΔSR >= 0 and ΔCol <= 0 hold, but neither CI excludes 0 (the Col one ends on it).
+# No default changed, no test shot on this evidence.
+
+# 12:26 UTC, DECLARED before either arm runs: a confirmation of the same arms on fresh val
+# 9630..9869 (240 paired; no decision used them; 9800..9819 served only as held-out maps for the
+# learned layout prior of 2026-12-24, which neither arm uses). Met iff (1) the rule above holds on
+# 9630..9869 alone AND (2) over both fresh blocks pooled (9390..9869, 480 paired) ΔSR >= 0,
+# ΔCol <= 0 and one of the two CIs excludes 0 in the better direction. (2) is added because this
+# is the candidate's second look. Met: the same consequence as above (the default, one test shot
+# paired with test_s1_fast.json). Not met: both stay opt-in, no test shot, and this line stops.
+for off in 9630 9750; do
+  $py docs/recipes/2026-12-24e/pn_memory.py 120 $off $V/val_${off}_base.json val > $V/val_${off}_base.log &
+  $py docs/recipes/2026-12-24e/pn_memory.py 120 $off $V/val_${off}_mem.json val lines=1 memory=1 > $V/val_${off}_mem.log &
+done; wait
+python3 docs/recipes/2026-12-24e/pair.py $V/val_9630_base.json,$V/val_9750_base.json $V/val_9630_mem.json,$V/val_9750_mem.json
+python3 docs/recipes/2026-12-24e/pair.py $V/val_9390_base.json,$V/val_9510_base.json,$V/val_9630_base.json,$V/val_9750_base.json $V/val_9390_mem.json,$V/val_9510_mem.json,$V/val_9630_mem.json,$V/val_9750_mem.json
