@@ -19,11 +19,12 @@ the one that gets furthest towards the goal replaces τ*; when none does, the cl
 it gains `gain_m`. No privileged input: the poses, the depth and the candidates are the
 robot's own.
 
-**Not used by the shipped `s1`** (neither the daemon's planner nor the benchmark): on val it made
-things clearly worse (SR −16.9 [−28.8, −5.1], contacts +11.9 [3.4, 22.0] points over 59
-episodes; docs/models.md, "Session of 2026-12-18 06:07 UTC"): the escapes lead the robot into
-people its 90° camera does not see. It stays for that experiment's recipe
-(`run_pointnav(..., walkers=WatchConfig())`) and as a tracker for later work.
+With the escapes it is not used: on val they made things clearly worse (SR −16.9 [−28.8, −5.1],
+contacts +11.9 [3.4, 22.0] points over 59 episodes; docs/models.md, "Session of 2026-12-18 06:07
+UTC"): they lead the robot into people its 90° camera does not see. Without them
+(`memory_config`: the flow's own unvetoed candidates are the only options, tracks kept 2 s) it is
+the opt-in walker memory of `s1` (`planner.walker_memory`; `run_pointnav(...,
+walkers=memory_config())`; docs/models.md, "Session of 2026-12-24 11:31 UTC").
 """
 
 from __future__ import annotations

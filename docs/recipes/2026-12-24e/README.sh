@@ -59,3 +59,12 @@ for off in 9630 9750; do
 done; wait
 python3 docs/recipes/2026-12-24e/pair.py $V/val_9630_base.json,$V/val_9750_base.json $V/val_9630_mem.json,$V/val_9750_mem.json
 python3 docs/recipes/2026-12-24e/pair.py $V/val_9390_base.json,$V/val_9510_base.json,$V/val_9630_base.json,$V/val_9750_base.json $V/val_9390_mem.json,$V/val_9510_mem.json,$V/val_9630_mem.json,$V/val_9750_mem.json
+# Result (12:55 UTC): (1) 9630..9869 alone: SR 65.0 -> 65.4, +0.4 [-6.2, +7.1]; Col 19.2 -> 12.5,
+# -6.7 [-12.1, -1.7]; ends 154 / 40 / 46 -> 155 / 55 / 30; flips 34 up, 33 down. (2) pooled
+# 9390..9869 (480 paired): SR 65.6 -> 67.7, +2.1 [-2.5, +6.7]; Col 18.3 -> 12.7, -5.6 [-9.2, -2.3].
+# MET (both). Consequence as declared: the lines + walker memory become s1's default, and ONE
+# test shot of arm B on 200000..200199, paired with docs/results/f3_test/2026-12-23b/test_s1_fast.json.
+for off in 0 50 100 150; do
+  $py docs/recipes/2026-12-24e/pn_memory.py 50 $off $T/test_s1_mem_${off}.json test lines=1 memory=1 > $T/test_s1_mem_${off}.log &
+done; wait
+python3 docs/recipes/2026-12-24e/pair.py docs/results/f3_test/2026-12-23b/test_s1_fast.json $T/test_s1_mem_0.json,$T/test_s1_mem_50.json,$T/test_s1_mem_100.json,$T/test_s1_mem_150.json
