@@ -29,14 +29,16 @@ planner:
   route: true           # PointNav: steer toward a waypoint on the robot's own-map route
   recovery: true        # with route: follow that route for a while when the robot stalls
   turn: false           # with route: turn in place while the route's waypoint lies behind
-  layout_cost: 0.0      # with route: learned layout prior's cost per metre through unseen walls (0 = off)
+  layout_cost: 10.0     # with route: the layout prior's cost per metre through unseen walls (0 = off)
   layout_checkpoint: null  # layout prior folder (null = the shipped layout_prior)
-  layout_block_p: null  # with route: never-observed cells the prior calls wall (P >= this) block the route while a way round exists (null = off)
-  layout_source: learned  # the layout prior: learned (layout_checkpoint) or wall_lines (seen walls go on straight through the unseen)
+  layout_block_p: 0.5   # with route: never-observed cells the prior calls wall (P >= this) block the route while a way round exists (null = off)
+  layout_source: wall_lines  # the layout prior: wall_lines (seen walls go on straight through the unseen) or learned (layout_checkpoint)
   wall_lines_m: 8.0     # wall_lines: how far a seen wall is taken to go on (m)
   slot_turn: false      # slot goals: turn in place while the slots' intent is back / sharp (seek)
   intent_checkpoint: null  # intent probe folder (null = shipped intent_label, for bridge_label)
   slot_recovery: false  # slot goals: a stalled robot pressed against a seen obstacle steps off it
+  walker_memory: true   # with route: re-pick tau* among the flow's candidates clear of the walkers seen
+  walker_keep_s: 2.0    # walker_memory: how long a walker out of view is remembered (s)
   variant: fast         # shipped planner: fast (vector field distilled to width 64) | wide (128)
   checkpoint: null      # planner checkpoint folder (null = the shipped variant)
   critic_checkpoint: null  # safety critic checkpoint folder (null = shipped)

@@ -126,17 +126,19 @@ class PlannerSettings(Section):
     route: bool = True  # point goals: plan along a route on the robot's own map (EgoMap)
     recovery: bool = True  # with route: follow the route for a while when the robot stalls
     turn: bool = False  # with route: turn in place while the route's waypoint lies behind
-    # with route: the learned layout prior's cost (`EgoMapConfig.layout_cost`; 0 = off): a
+    # with route: the layout prior's cost (`EgoMapConfig.layout_cost`; 0 = off): a
     # never-observed cell the prior calls wall costs 1 + layout_cost * P per metre to cross;
-    # `layout_checkpoint` None = the shipped `layout_prior`
-    layout_cost: float = Field(default=0.0, ge=0)
+    # `layout_checkpoint` None = the shipped `layout_prior` (for the "learned" source)
+    layout_cost: float = Field(default=10.0, ge=0)
     layout_checkpoint: Path | None = None
     # with route: the layout prior as obstacles (`EgoMapConfig.layout_block_p`; null = off):
     # never-observed cells with P >= this block the route while a way round them exists
-    layout_block_p: float | None = Field(default=None, gt=0, le=1)
-    # the prior: "learned" (`layout_checkpoint`) or "wall_lines" (seen wall-high straight runs
-    # go on through the unseen, up to `wall_lines_m`; `EgoMapConfig.layout_source`)
-    layout_source: Literal["learned", "wall_lines"] = "learned"
+    layout_block_p: float | None = Field(default=0.5, gt=0, le=1)
+    # the prior: "wall_lines" (seen wall-high straight runs go on through the unseen, up to
+    # `wall_lines_m`; `EgoMapConfig.layout_source`) or "learned" (`layout_checkpoint`). The
+    # default since 2026-12-24, with the walker memory below (val choice, docs/models.md);
+    # `layout_cost: 0` with `layout_block_p: null` turns the prior off
+    layout_source: Literal["learned", "wall_lines"] = "wall_lines"
     wall_lines_m: float = Field(default=8.0, gt=0)
     # slot goals: turn in place while the slots' intent (`sparkd.models.intent`) is "back" or
     # "sharp left / right"; the probe reads one bridge's slots (`intent_checkpoint`, None = the
@@ -150,7 +152,7 @@ class PlannerSettings(Section):
     # tracks kept `walker_keep_s` after last seen); when τ* passes within 0.9 m of one's
     # prediction in the next 2 s, the flow's unvetoed candidate that keeps clear and gets
     # furthest towards the goal replaces it (no escapes off the plan's way)
-    walker_memory: bool = False
+    walker_memory: bool = True
     walker_keep_s: float = Field(default=2.0, gt=0)
     # the shipped planner to run: "fast" (a vector field of width 64 distilled from the wide
     # one, `sparkd train distill`; the default since 2026-12-23) or "wide" (width 128, the one
@@ -349,7 +351,10 @@ def _load_yaml(path: Path) -> dict[str, Any]:
 
 
 def _parse_text(key: str, text: str) -> Any:
-    """Text from the CLI or the environment: JSON for lists and maps, else left to pydantic."""
+    """Text from the CLI or the environment: `null` is None (turns off an optional setting,
+    e.g. `planner.layout_block_p=null`), JSON for lists and maps, else left to pydantic."""
+    if text.strip() == "null":
+        return None
     if text.strip()[:1] in ("[", "{"):
         try:
             return json.loads(text)

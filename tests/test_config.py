@@ -76,6 +76,16 @@ def test_env_lists_booleans_and_unrelated_variables() -> None:
     assert cfg.keys.obs == "sparkd/go2-01/obs"
 
 
+def test_null_turns_an_optional_setting_off_from_the_cli_or_the_env() -> None:
+    assert resolve_config(env={}).planner.layout_block_p == 0.5  # on by default
+    cfg = resolve_config(overrides={"planner.layout_block_p": "null"}, env={})
+    assert cfg.planner.layout_block_p is None
+    cfg = resolve_config(env={"SPARKD_PLANNER__LAYOUT_BLOCK_P": "null"})
+    assert cfg.planner.layout_block_p is None
+    with pytest.raises(ConfigError, match="planner.period_s"):  # not optional: refused
+        resolve_config(overrides={"planner.period_s": "null"}, env={})
+
+
 def test_token_is_not_in_repr() -> None:
     cfg = resolve_config(env={"SPARKD_TOKEN": "hunter2"})
     assert "hunter2" not in repr(cfg)

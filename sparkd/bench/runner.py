@@ -295,7 +295,7 @@ def run_bench(
     out.mkdir(parents=True, exist_ok=True)
     results = out / "results.jsonl"
     seeds = _seeds(settings)
-    models = models_in_use()
+    models = models_in_use(settings.task)
     earlier = [r for r in read_results(results) if r.get("task") == settings.task]
     for key, now in models.items():
         other = {_canonical(key, str(r.get(key, MODEL_DEFAULTS[key]))) for r in earlier} - {now}
@@ -345,11 +345,13 @@ def _canonical(key: str, value: str) -> str:
     return f"wide{sep}{rest}" if key == "planner" and head == "default" else value
 
 
-def models_in_use() -> dict[str, str]:
-    """The models the learned methods' processes load, from the resolved config (file and
-    `SPARKD_PLANNER__*` / `SPARKD_REASONER__*` variables). planner: "default", "fast" or
-    "checkpoint:PATH", then the shims that are on ("turn", "slot_turn" or "slot_turn:PATH" for
-    another intent probe, "slot_recovery", "wall_lines", "walker_memory"), comma-separated; reasoner: "shipped", or the checkpoints that replace the shipped ones
+def models_in_use(task: str = "pointnav") -> dict[str, str]:
+    """The models the learned methods' processes load for `task`, from the resolved config
+    (file and `SPARKD_PLANNER__*` / `SPARKD_REASONER__*` variables). planner: "default", "fast"
+    or "checkpoint:PATH", then the shims that are on ("turn", "slot_turn" or "slot_turn:PATH" for
+    another intent probe, "slot_recovery"; for pointnav, whose point route alone they change, the layout prior when it
+    is on ("wall_lines", or "layout_prior" / "layout_prior:PATH" for the learned one) and
+    "walker_memory"), comma-separated; reasoner: "shipped", or the checkpoints that replace the shipped ones
     ("vlm:PATH", "hf:PATH", "bridge:PATH", "meanpool:PATH", "front_end:seek", "detector:PATH",
     "seek_size_check", "seek_turn_clamp_deg:DEG", "seek_room_net" or "seek_room_net:PATH",
     "seek_route_memory", "seek_wall_lines", comma-separated)."""
@@ -384,10 +386,15 @@ def models_in_use() -> dict[str, str]:
         planner.append("slot_turn" if probe is None else f"slot_turn:{probe}")
     if p.slot_recovery:
         planner.append("slot_recovery")
-    if p.route and p.layout_source == "wall_lines":
-        planner.append("wall_lines")
-    if p.route and p.walker_memory:
-        planner.append("walker_memory")
+    if task == "pointnav" and p.route:  # what the point route runs beside the planner
+        if p.layout_cost > 0 or p.layout_block_p is not None:  # the layout prior is on
+            if p.layout_source == "wall_lines":
+                planner.append("wall_lines")
+            else:
+                path = p.layout_checkpoint
+                planner.append("layout_prior" if path is None else f"layout_prior:{path}")
+        if p.walker_memory:
+            planner.append("walker_memory")
     return {"planner": ",".join(planner), "reasoner": ",".join(parts) or "shipped"}
 
 

@@ -156,15 +156,15 @@ class PlannerOptions:
     route: bool = True
     recovery: bool = True
     turn: bool = False
-    layout_cost: float = 0.0  # the own map's learned layout prior (0 = off)
+    layout_cost: float = 10.0  # the own map's layout prior as a route cost (0 = off)
     layout_checkpoint: str | None = None  # None = the shipped layout_prior
-    layout_block_p: float | None = None  # the prior as obstacles (None = off)
-    layout_source: str = "learned"  # or "wall_lines"
+    layout_block_p: float | None = 0.5  # the prior as obstacles (None = off)
+    layout_source: str = "wall_lines"  # or "learned"
     wall_lines_m: float = 8.0
     slot_turn: bool = False
     intent_checkpoint: str | None = None  # None = the shipped intent_label
     slot_recovery: bool = False  # slot goals: step off what a stalled robot is pressed against
-    walker_memory: bool = False  # point route: re-pick τ* clear of the walkers seen
+    walker_memory: bool = True  # point route: re-pick τ* clear of the walkers seen
     walker_keep_s: float = 2.0  # …kept this long after they were last seen
     variant: str = "fast"  # the shipped planner: "fast" or "wide" ("default": wide's old name)
     # Benchmark workers only: under the sim clock, ack a planning tick at once and compute its

@@ -74,7 +74,10 @@ def test_a_rerun_with_another_planner_is_refused_not_mixed(tmp_path: Path) -> No
     p = _bench(out, "--episodes", "1")
     assert p.returncode == 0, p.stderr
     before = (out / "results.jsonl").read_text()
-    assert {json.loads(x)["planner"] for x in before.splitlines()} == {"fast"}
+    # the default point route runs the wall lines and the walker memory (tagged: pointnav rows)
+    assert {json.loads(x)["planner"] for x in before.splitlines()} == {
+        "fast,wall_lines,walker_memory"
+    }
     env = {**os.environ, "SPARKD_PLANNER__VARIANT": "wide"}
     again = _bench(out, "--episodes", "2", env=env)
     assert again.returncode == 2 and "use another --out" in again.stderr
@@ -88,10 +91,17 @@ def test_a_rerun_with_another_planner_is_refused_not_mixed(tmp_path: Path) -> No
 
 
 def test_rows_of_the_wide_planner_under_its_old_name_resume_as_wide(tmp_path: Path) -> None:
-    """Rows written before 2026-12-23 say planner "default" for the wide planner: a rerun with
-    `planner.variant: wide` resumes them, one with the (now default) fast planner is refused."""
+    """Rows written before 2026-12-23 say planner "default" for the wide planner (and its point
+    route had no layout prior and no walker memory): a rerun with that planner resumes them,
+    one with the now default stack is refused."""
     out = tmp_path / "run"
-    wide = {**os.environ, "SPARKD_PLANNER__VARIANT": "wide"}
+    wide = {
+        **os.environ,
+        "SPARKD_PLANNER__VARIANT": "wide",
+        "SPARKD_PLANNER__LAYOUT_COST": "0",
+        "SPARKD_PLANNER__LAYOUT_BLOCK_P": "null",
+        "SPARKD_PLANNER__WALKER_MEMORY": "false",
+    }
     p = _bench(out, "--episodes", "1", env=wide)
     assert p.returncode == 0, p.stderr
     results = out / "results.jsonl"
@@ -103,3 +113,23 @@ def test_rows_of_the_wide_planner_under_its_old_name_resume_as_wide(tmp_path: Pa
     resumed = _bench(out, "--episodes", "2", env=wide)
     assert resumed.returncode == 0, resumed.stderr
     assert len(results.read_text().splitlines()) == 2 * len(rows)
+
+
+def test_the_rows_name_what_the_point_route_runs(monkeypatch: pytest.MonkeyPatch) -> None:
+    """`models_in_use(task)`: the layout prior and the walker memory change only the point
+    route, so PointNav rows name them and VLN rows do not; a learned prior is named as such."""
+    from sparkd.bench.runner import models_in_use
+
+    for name in [k for k in os.environ if k.startswith("SPARKD_PLANNER__")]:
+        monkeypatch.delenv(name)
+    assert models_in_use("pointnav")["planner"] == "fast,wall_lines,walker_memory"
+    assert models_in_use("vln")["planner"] == "fast"
+    monkeypatch.setenv("SPARKD_PLANNER__LAYOUT_SOURCE", "learned")
+    assert models_in_use("pointnav")["planner"] == "fast,layout_prior,walker_memory"
+    monkeypatch.setenv("SPARKD_PLANNER__LAYOUT_COST", "0")
+    monkeypatch.setenv("SPARKD_PLANNER__LAYOUT_BLOCK_P", "null")
+    monkeypatch.setenv("SPARKD_PLANNER__WALKER_MEMORY", "false")
+    assert models_in_use("pointnav")["planner"] == "fast"
+    monkeypatch.setenv("SPARKD_PLANNER__ROUTE", "false")  # no route: nothing of it runs
+    monkeypatch.setenv("SPARKD_PLANNER__WALKER_MEMORY", "true")
+    assert models_in_use("pointnav")["planner"] == "fast"

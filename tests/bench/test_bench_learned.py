@@ -184,12 +184,12 @@ def test_the_slot_recovery_through_components(tmp_path: Path) -> None:
 
 
 def test_the_walker_memory_through_components(tmp_path: Path) -> None:
-    """`planner.walker_memory`: the planner process tracks the walkers its camera saw and
-    re-picks τ* among the flow's own candidates when τ* runs into one's prediction. On val
-    PointNav episode 8064 a walker crosses the robot's way, so the same episode is driven
-    differently with the option (both reach the goal), and the row names it."""
+    """`planner.walker_memory` (on by default): the planner process tracks the walkers its camera
+    saw and re-picks τ* among the flow's own candidates when τ* runs into one's prediction. On
+    val PointNav episode 8064 a walker crosses the robot's way, so the same episode is driven
+    differently without the memory (both reach the goal), and the rows say which ran."""
     rows = {}
-    for name, env in {"off": {}, "on": {"SPARKD_PLANNER__WALKER_MEMORY": "true"}}.items():
+    for name, env in {"off": {"SPARKD_PLANNER__WALKER_MEMORY": "false"}, "on": {}}.items():
         cmd = [sys.executable, "-m", "sparkd", "bench", "--out", str(tmp_path / name), "--json",
                "--no-progress", "--episodes", "1", "--split", "val", "--seed-offset", "8064",
                "--task", "pointnav", "--methods", "s1", "--modes", "idealized"]  # fmt: skip
@@ -198,7 +198,8 @@ def test_the_walker_memory_through_components(tmp_path: Path) -> None:
         )
         assert p.returncode == 0, p.stderr[-3000:]
         (rows[name],) = _check_rows(tmp_path / name, {("pointnav", "s1", "idealized")})
-    assert rows["off"]["planner"] == "fast" and rows["on"]["planner"] == "fast,walker_memory"
+    assert rows["off"]["planner"] == "fast,wall_lines"
+    assert rows["on"]["planner"] == "fast,wall_lines,walker_memory"
     assert rows["on"]["trace_hash"] != rows["off"]["trace_hash"]
     assert rows["off"]["SR"] == rows["on"]["SR"] == 100.0
 
