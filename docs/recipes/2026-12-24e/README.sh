@@ -68,3 +68,20 @@ for off in 0 50 100 150; do
   $py docs/recipes/2026-12-24e/pn_memory.py 50 $off $T/test_s1_mem_${off}.json test lines=1 memory=1 > $T/test_s1_mem_${off}.log &
 done; wait
 python3 docs/recipes/2026-12-24e/pair.py docs/results/f3_test/2026-12-23b/test_s1_fast.json $T/test_s1_mem_0.json,$T/test_s1_mem_50.json,$T/test_s1_mem_100.json,$T/test_s1_mem_150.json
+# Result (13:08 UTC), test 200000..200199, 200 paired with the shipped s1 of 2026-12-23b:
+#   SR 67.0 -> 73.5 [67.5, 79.5], +6.5 [-0.5, +13.5]; Col 16.5 -> 11.5 [7.5, 16.0], -5.0 [-10.0, +0.0];
+#   ends stop / timeout / contact 132 / 35 / 33 -> 145 / 32 / 23; flips 33 up, 20 down.
+# The default changed as declared (planner.layout_source: wall_lines, layout_block_p 0.5,
+# layout_cost 10, walker_memory true).
+
+# 13:09 UTC, two measurements of the new default, no choice attached:
+# (a) the critic against a random candidate on the same test episodes (the F3 item "τ* by the
+#     critic lowers collisions"), the new stack with select=random;
+for off in 0 100; do
+  $py docs/recipes/2026-12-24e/pn_memory.py 100 $off $T/test_s1_mem_random_${off}.json test lines=1 memory=1 select=random > $T/test_s1_mem_random_${off}.log &
+done
+# (b) the standard suite's s1 cells through the daemon's processes with the new default (the
+#     oracles' rows are those of docs/results/standard_pointnav_fast, unchanged by it).
+sparkd bench --suite standard --task pointnav --methods s1 --workers 2 --out docs/results/standard_pointnav_walls
+wait
+python3 docs/recipes/2026-12-24e/pair.py $T/test_s1_mem_random_0.json,$T/test_s1_mem_random_100.json $T/test_s1_mem_0.json,$T/test_s1_mem_50.json,$T/test_s1_mem_100.json,$T/test_s1_mem_150.json

@@ -1,4 +1,4 @@
-"""python docs/recipes/2026-12-24e/pn_memory.py N OFFSET OUT [SPLIT] [lines=1] [memory=1] [keep=S]
+"""python docs/recipes/2026-12-24e/pn_memory.py N OFFSET OUT [SPLIT] [lines=1] [memory=1] [keep=S] [select=random]
 
 The shipped `s1` (in-process `run_pointnav`, fast planner: own-map route, stall recovery, critic
 veto + planner medoid, idealized) on N PointNav episodes from OFFSET, with two opt-in parts:
@@ -11,6 +11,9 @@ veto + planner medoid, idealized) on N PointNav episodes from OFFSET, with two o
   when τ* passes within 0.9 m of a predicted walker in the next 2 s, the candidate that keeps
   0.9 m and gets furthest towards the goal replaces it; if none does, the clearest one if it
   gains 0.2 m. No escapes (the escapes of 2026-12-18 led the robot into unseen people).
+
+select=random (added 13:09 UTC, for the critic-vs-random check of the new default): τ* is a
+random candidate instead of the critic's pick (`run_pointnav(select="random")`).
 
 SPLIT defaults to val; test only for the one-shot measurement after a choice. Writes OUT
 (per-episode rows + summary, with the re-pick counts in the summary's options).
@@ -60,7 +63,14 @@ print(f"route={route} walkers={watch_cfg}", flush=True)
 rows = []
 t0 = time.monotonic()
 for i, spec in enumerate(make_episodes("pointnav", split, n, seed_offset=off)):
-    r = run_pointnav(spec, planner, route=route, recovery=RecoveryConfig(), walkers=watch_cfg)
+    r = run_pointnav(
+        spec,
+        planner,
+        select=opt.get("select", "critic"),
+        route=route,
+        recovery=RecoveryConfig(),
+        walkers=watch_cfg,
+    )
     d = made[-1].dangers if made else 0
     k = made[-1].replaced if made else 0
     made.clear()
