@@ -82,7 +82,7 @@ def test_null_turns_an_optional_setting_off_from_the_cli_or_the_env() -> None:
     assert cfg.planner.layout_block_p is None
     cfg = resolve_config(env={"SPARKD_PLANNER__LAYOUT_BLOCK_P": "null"})
     assert cfg.planner.layout_block_p is None
-    with pytest.raises(ConfigError, match="planner.period_s"):  # not optional: refused
+    with pytest.raises(ConfigError, match=r"planner\.period_s"):  # not optional: refused
         resolve_config(overrides={"planner.period_s": "null"}, env={})
 
 
