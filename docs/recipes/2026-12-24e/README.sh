@@ -85,3 +85,8 @@ done
 sparkd bench --suite standard --task pointnav --methods s1 --workers 2 --out docs/results/standard_pointnav_walls
 wait
 python3 docs/recipes/2026-12-24e/pair.py $T/test_s1_mem_random_0.json,$T/test_s1_mem_random_100.json $T/test_s1_mem_0.json,$T/test_s1_mem_50.json,$T/test_s1_mem_100.json,$T/test_s1_mem_150.json
+# Results (13:43 UTC): (a) critic vs random, the new stack, 200 paired test episodes: SR 73.5 vs
+# 73.5 (+0.0 [-7.0, +7.0]); Col 11.5 vs 15.5 (critic - random -4.0 [-9.5, +1.5]). The walker
+# memory's re-pick still uses the critic's veto in the random arm, so that arm is not free of the
+# critic. (b) standard suite s1 through the processes: Idealized 67.0 [58, 75], Realistic 71.0
+# [62, 80] (paired with standard_pointnav_fast's s1: +9.0 [+0.0, +18.0], +7.0 [-3.0, +17.0]).
