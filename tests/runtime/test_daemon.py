@@ -258,10 +258,12 @@ def test_pointnav_s1_plans_along_its_own_map(daemon: Daemon) -> None:
     assert f"sparkd_component_value{{{value.format('slot_barrier_timeouts')}}}" in text
     assert f"sparkd_component_value{{{value.format('stall_recoveries')}}}" in text
     assert f"sparkd_component_value{{{value.format('route_turns')}}}" in text
-    # the layout prior is off by default, and /metrics says so
-    assert f"sparkd_component_value{{{value.format('route_layout_cost')}}} 0.0" in text
-    assert f"sparkd_component_value{{{value.format('route_layout_block_p')}}} 0.0" in text
-    assert f"sparkd_component_value{{{value.format('route_wall_lines')}}} 0.0" in text
+    # the point route runs the wall lines and the walker memory by default, and /metrics says so
+    assert f"sparkd_component_value{{{value.format('route_layout_cost')}}} 10.0" in text
+    assert f"sparkd_component_value{{{value.format('route_layout_block_p')}}} 0.5" in text
+    assert f"sparkd_component_value{{{value.format('route_wall_lines')}}} 1.0" in text
+    assert f"sparkd_component_value{{{value.format('walker_dangers')}}}" in text
+    assert f"sparkd_component_value{{{value.format('walker_repicks')}}}" in text
 
 
 def _run_to_end(daemon: Daemon, req: dict[str, Any]) -> dict[str, Any]:
