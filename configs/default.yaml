@@ -63,6 +63,8 @@ reasoner:
   room_net_checkpoint: null  # seek_room_net: null = the shipped room recogniser
   seek_route_memory: false  # seek: the route to an estimate starts on the explorer's map
   seek_wall_lines: false  # seek: the explorer's map predicts unseen stretches of seen walls
+  seek_frontier_gain: 0.0  # seek: frontier search bonus, m per m of a frontier's length (max 3)
+  seek_frontier_hold_m: 0.0  # seek: keep the current frontier unless another is this much cheaper
 latency:
   model: zero           # zero | measured | profile:NAME (configs/latency/NAME.yaml)
   scale: 1.0            # multiplies measured costs

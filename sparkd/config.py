@@ -217,6 +217,12 @@ class ReasonerSettings(Section):
     # seek: the explorer's map predicts unseen stretches of seen straight walls, for its routes
     # and its frontiers (the seeker's `wall_lines`)
     seek_wall_lines: bool = False
+    # seek: the frontier search's bonus for a wide frontier, metres off its cost per metre of its
+    # length, at most 3 (the seeker's `explore_gain`; 0: the nearest frontier)
+    seek_frontier_gain: float = Field(default=0.0, ge=0.0)
+    # seek: at a re-pick the current frontier is kept unless another costs this many metres less
+    # (the seeker's `explore_hold_m`; 0: the cheapest each time)
+    seek_frontier_hold_m: float = Field(default=0.0, ge=0.0)
 
     @field_validator("detector_checkpoint", "room_net_checkpoint")
     @classmethod

@@ -182,6 +182,11 @@ def test_the_seek_front_end_is_a_reasoner_option() -> None:
     for key in ("seek_route_memory", "seek_wall_lines"):
         assert not getattr(resolve_config().reasoner, key)  # opt-in
         assert getattr(resolve_config(overrides={f"reasoner.{key}": True}).reasoner, key)
+    for key in ("seek_frontier_gain", "seek_frontier_hold_m"):
+        assert getattr(resolve_config().reasoner, key) == 0.0  # opt-in
+        assert getattr(resolve_config(overrides={f"reasoner.{key}": 0.5}).reasoner, key) == 0.5
+        with pytest.raises(ConfigError, match=key):
+            resolve_config(overrides={f"reasoner.{key}": -1})
     for key in ("reasoner.room_net_checkpoint", "reasoner.detector_checkpoint"):
         with pytest.raises(ConfigError, match=r"no model\.safetensors"):
             resolve_config(overrides={key: "/nonexistent"})

@@ -6,6 +6,11 @@ map, plus `HEAD_WEIGHT_M` metres per radian off the instruction's stated directi
 one. It re-picks every `REPICK_EVERY` calls, and sooner once the frontier is reached or explored;
 with nothing left to explore it turns to look behind. Constants as in the 2026-12-18e recipe
 (`docs/recipes/2026-12-18e/vln_explore.py`), whose measured figures this module reproduces.
+
+Opt-in costs (all off by default): the robot's heading (`turn_weight_m`), the distance from the
+start (`away_weight`), a caller's hook (`frontier_cost`), the wall lines (`wall_lines`), a bonus
+for a frontier's length (`gain`, capped at `GAIN_CAP_M`) and a hold on the current frontier at a
+re-pick (`hold_m`).
 """
 
 from __future__ import annotations
@@ -24,6 +29,7 @@ REPICK_EVERY = 30  # calls (3 s at 10 Hz); sooner when the frontier is reached o
 MIN_CLUSTER = 3  # frontier cells
 MIN_DIST_M = 1.0  # frontiers nearer than this along the map are not picked
 WALL_COST = 10.0  # `wall_lines`: the route's cost factor on predicted wall cells (as s1's val arms)
+GAIN_CAP_M = 3.0  # `gain`: a frontier's length earns at most this many metres off its cost
 GOAL_MIN_M = 3.0  # the waypoint is put at least this far along its direction (the planner slows
 # down for a near goal, and a frontier is a place to pass, not to stop at)
 
@@ -38,6 +44,8 @@ class Explorer:
         away_weight: float = 0.0,
         frontier_cost: Callable[[np.ndarray], float] | None = None,
         wall_lines: bool = False,
+        gain: float = 0.0,
+        hold_m: float = 0.0,
     ) -> None:
         """`turn_weight_m`: frontier cost, metres per radian between the robot's heading and the
         frontier's bearing (0: the robot's heading does not count); `away_weight`: a frontier
@@ -47,11 +55,20 @@ class Explorer:
         `wall_lines`: the map predicts unseen stretches of seen straight walls (`EgoMapConfig`'s
         "wall_lines" layout source, as obstacles and as a route cost); a frontier whose only
         unknown neighbours are such cells is not one, and frontier distances go round them when
-        a way round exists."""
+        a way round exists; `gain`: a frontier costs this many metres less per metre of its
+        cluster's length (at most `GAIN_CAP_M`): a wide opening into unknown space before a gap
+        behind furniture; `hold_m`: at a re-pick the current frontier is kept unless another
+        costs this many metres less (0: the cheapest is taken each time)."""
         if turn_weight_m < 0.0:
             raise ValueError(f"turn_weight_m must be >= 0, got {turn_weight_m}")
         if not 0.0 <= away_weight < 1.0:
             raise ValueError(f"away_weight must be in [0, 1), got {away_weight}")
+        if gain < 0.0:
+            raise ValueError(f"gain must be >= 0, got {gain}")
+        if hold_m < 0.0:
+            raise ValueError(f"hold_m must be >= 0, got {hold_m}")
+        self.gain = gain
+        self.hold_m = hold_m
         self.turn_weight_m = turn_weight_m
         self.away_weight = away_weight
         self.frontier_cost = frontier_cost
@@ -125,7 +142,7 @@ class Explorer:
             round_lines = geodesic_field(free & ~lines, m._origin, m.cfg.resolution, xy)
             # where the lines cut a frontier off, its distance through them is kept
             field = np.where(np.isfinite(round_lines), round_lines, field)
-        best, best_cost = None, math.inf
+        cands: list[tuple[float, np.ndarray]] = []
         sizes = ndimage.sum(front, lab, np.arange(1, n + 1))
         for k in np.nonzero(sizes >= MIN_CLUSTER)[0]:
             cells = lab == k + 1
@@ -147,6 +164,15 @@ class Explorer:
                 cost += self.turn_weight_m * abs((b + math.pi) % (2 * math.pi) - math.pi)
             if self.frontier_cost is not None:
                 cost += float(self.frontier_cost(p))
-            if cost < best_cost:
-                best, best_cost = p, cost
+            if self.gain > 0.0:
+                cost -= min(self.gain * float(sizes[k]) * m.cfg.resolution, GAIN_CAP_M)
+            cands.append((cost, p))
+        if not cands:
+            return None
+        best_cost, best = min(cands, key=lambda cp: cp[0])
+        if self.hold_m > 0.0 and self.frontier is not None:
+            gap = [float(np.hypot(*(p - self.frontier))) for _, p in cands]
+            j = int(np.argmin(gap))
+            if gap[j] <= 1.0 and cands[j][0] <= best_cost + self.hold_m:
+                return cands[j][1]  # the current frontier (where it lies now) is kept
         return best

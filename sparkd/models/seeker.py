@@ -113,6 +113,8 @@ class Seeker:
         room_net: RoomRecogniser | None = None,
         route_memory: bool = False,
         wall_lines: bool = False,
+        explore_gain: float = 0.0,
+        explore_hold_m: float = 0.0,
     ) -> None:
         """`direction_filter`: no target where the instruction's stated direction says it is
         not; `room_check`: refuse an estimate beside an object the named room cannot hold
@@ -128,7 +130,10 @@ class Seeker:
         instruction naming no room, or one the recogniser does not know: no effect);
         `route_memory`: the route to an estimate starts from a copy of the explorer's map (all
         that was seen so far) instead of an empty map; `wall_lines`: the explorer's map (and so
-        that copy) predicts unseen stretches of seen straight walls (`Explorer(wall_lines=)`)."""
+        that copy) predicts unseen stretches of seen straight walls (`Explorer(wall_lines=)`);
+        `explore_gain`: the frontier search's bonus, metres per metre of a frontier's length;
+        `explore_hold_m`: how much cheaper another frontier must be to replace the current one
+        at a re-pick (`Explorer(gain=, hold_m=)`)."""
         if turn_clamp_deg is not None and not 0.0 < turn_clamp_deg <= 180.0:
             raise ValueError(f"turn_clamp_deg must be in (0, 180], got {turn_clamp_deg}")
         phrase = target_phrase(instruction)
@@ -151,6 +156,8 @@ class Seeker:
             explore_away_weight,
             frontier_cost=self.rooms.distance_to_named if self.rooms is not None else None,
             wall_lines=wall_lines,
+            gain=explore_gain,
+            hold_m=explore_hold_m,
         )
         self.route_memory = route_memory
         self.explorer.reset(pose[:2])

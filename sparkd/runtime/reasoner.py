@@ -108,6 +108,8 @@ class Reasoner:
             self.turn_clamp_deg = float(clamp) if clamp is not None else None
             self.route_memory = bool(rcfg.get("seek_route_memory", False))
             self.wall_lines = bool(rcfg.get("seek_wall_lines", False))
+            self.frontier_gain = float(rcfg.get("seek_frontier_gain", 0.0))
+            self.frontier_hold_m = float(rcfg.get("seek_frontier_hold_m", 0.0))
             self.room_net: Any = None
             if rcfg.get("seek_room_net", False):
                 from sparkd.models.room_net import RoomRecogniser
@@ -218,6 +220,8 @@ class Reasoner:
                     room_net=self.room_net,
                     route_memory=self.route_memory,
                     wall_lines=self.wall_lines,
+                    explore_gain=self.frontier_gain,
+                    explore_hold_m=self.frontier_hold_m,
                 )
             except QueryError as e:
                 self.seek_no_target += 1

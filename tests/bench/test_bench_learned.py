@@ -209,17 +209,23 @@ def test_the_walker_memory_through_components(tmp_path: Path) -> None:
     [
         (("SEEK_ROOM_NET",), "seek_room_net"),
         (("SEEK_ROUTE_MEMORY", "SEEK_WALL_LINES"), "seek_route_memory,seek_wall_lines"),
+        (
+            ("SEEK_FRONTIER_GAIN=0.5", "SEEK_FRONTIER_HOLD_M=2"),
+            "seek_frontier_gain:0.5,seek_frontier_hold_m:2",
+        ),
     ],
 )
 def test_the_seekers_options_through_components(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, options: tuple[str, ...], tags: str
 ) -> None:
     """The seeker's opt-in options reach the reasoner process: `reasoner.seek_room_net` (it loads
-    the shipped room recogniser), `reasoner.seek_route_memory` with `reasoner.seek_wall_lines`.
+    the shipped room recogniser), `reasoner.seek_route_memory` with `reasoner.seek_wall_lines`,
+    `reasoner.seek_frontier_gain` with `reasoner.seek_frontier_hold_m`.
     Test episode 200000 names the lobby; with each the seeker still reaches the red couch and
     stops, and the rows name the options."""
     for option in options:
-        monkeypatch.setenv(f"SPARKD_REASONER__{option}", "true")
+        name, _, value = option.partition("=")
+        monkeypatch.setenv(f"SPARKD_REASONER__{name}", value or "true")
     out = tmp_path / "seek"
     _bench(
         out, "--task", "vln", "--methods", "stream", "--modes", "idealized", "--front-end", "seek"

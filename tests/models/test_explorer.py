@@ -99,3 +99,50 @@ def test_wall_lines_drop_a_frontier_that_faces_an_unseen_stretch_of_wall(
     else:
         assert 1.4 < e.frontier[0] < 2.6 and 0.5 < e.frontier[1] < 0.8  # beside the stretch
     assert np.sign(e.frontier[0] if lines else e.frontier[1]) == side
+
+
+def _room(explorer: Explorer, gap_m: float) -> None:
+    """A 4 m wide room seen free over x in [-2.5, 3.5] with 0.5 m walls along both sides: its
+    -x end is a wall with a `gap_m` opening at y = 0, its +x end is open over its whole width."""
+    m = explorer.map
+    m.reset(np.zeros(2), np.zeros(2))
+    xy = m.cell_centres(np.ones_like(m.kept))
+    x, y = xy[:, 0], xy[:, 1]
+    free = (x >= -2.5) & (x <= 3.5) & (np.abs(y) < 2.0)
+    side = (x >= -3.0) & (x <= 3.5) & (np.abs(y) >= 2.0) & (np.abs(y) < 2.5)
+    end = (x >= -3.0) & (x < -2.5) & (np.abs(y) < 2.5) & (np.abs(y) >= gap_m / 2)
+    kept = m._kept.reshape(-1)
+    kept[free] = -5.0
+    kept[side | end] = 5.0
+
+
+@pytest.mark.parametrize(("gain", "side"), [(0.0, -1.0), (0.5, 1.0)])
+def test_the_gain_prefers_a_wide_opening_to_a_near_gap(gain: float, side: float) -> None:
+    """From x = 0 the 0.75 m gap in the wall behind (2.5 m) is the nearest frontier; the room's
+    open end ahead (3.5 m, 4 m wide) wins once a frontier's length earns metres off its cost."""
+    e = Explorer(90.0, gain=gain)
+    _room(e, gap_m=0.75)
+    e.waypoint(np.array([0.0, 0.0, 0.0]), None)
+    assert e.frontier is not None and np.sign(e.frontier[0]) == side
+
+
+@pytest.mark.parametrize(("hold_m", "side"), [(0.0, 1.0), (1.0, -1.0)])
+def test_the_hold_keeps_the_frontier_unless_another_is_much_cheaper(
+    hold_m: float, side: float
+) -> None:
+    """Both ends of a corridor are frontiers. From x = -0.4 the one behind (-2 m) is picked;
+    from x = +0.4, at the next re-pick, the one ahead (2.5 m) is 0.3 m nearer along the map: the
+    pick flips without the hold and stays with a 1 m hold."""
+    e = Explorer(90.0, hold_m=hold_m)
+    _corridor(e, x_from=-2.0, x_to=2.5)
+    e.waypoint(np.array([-0.4, 0.0, 0.0]), None)
+    assert e.frontier is not None and e.frontier[0] < 0
+    e.since = 10**6  # the next call re-picks
+    e.waypoint(np.array([0.4, 0.0, 0.0]), None)
+    assert e.frontier is not None and np.sign(e.frontier[0]) == side
+
+
+@pytest.mark.parametrize(("kw", "bad"), [("gain", -0.1), ("hold_m", -1.0)])
+def test_a_negative_gain_or_hold_is_refused(kw: str, bad: float) -> None:
+    with pytest.raises(ValueError, match=kw):
+        Explorer(90.0, **{kw: bad})

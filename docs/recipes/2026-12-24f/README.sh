@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Session of 2026-12-24 14:13 UTC. Commands in the order they ran; each declaration or rule was
+# written here, with the time `date` printed, before the run it governs.
+set -euo pipefail
+py=.venv/bin/python
+P=docs/results/f3_train/2026-12-24f
+V=docs/results/f3_val/2026-12-24f
+T=docs/results/f3_test/2026-12-24f
+mkdir -p $P $V $T
+
+# 14:25 UTC, a screen on the TRAIN split (VLN train episodes 0..99; rules may be tuned there).
+# What the VLN timeouts lack is where to look (docs/models.md 2026-12-24d); with perfect
+# perception the shipped nearest-frontier search itself tops out near 36-41 % (2026-12-18h).
+# explore_proxy.py: perfect perception and stop, a route follower at 0.5 m/s in place of the
+# flow planner, four frontier rules (shipped; `hold` 2 m; `gain` 0.5 m per m of a frontier's
+# length, capped at 3 m; both). Constants fixed before the screen ran, not tuned after it.
+for r in shipped hold gain hold_gain; do
+  $py docs/recipes/2026-12-24f/explore_proxy.py $r 100 0 $P/$r.json train > $P/$r.log
+done
+# 14:52 UTC read (100 train episodes, paired with `shipped`; success is the proxy's, 12 % shipped):
+#   gain      SR +2 [-4, +8]   target seen +6 [-3, +15]  (seen 25 -> 31 %)
+#   hold      SR +5 [-1, +11]  seen +1 [-7, +9]          (4 episodes short: 96 ran)
+#   hold_gain SR +4 [-3, +11]  seen +4 [-4, +12]
+# None is significant; all point the same way. hold_gain is taken as the one candidate (it is
+# positive on both counts). Built in sparkd: Explorer(gain=, hold_m=), Seeker(explore_gain=,
+# explore_hold_m=), config reasoner.seek_frontier_gain / reasoner.seek_frontier_hold_m (default
+# 0: off), rows tagged seek_frontier_gain:G,seek_frontier_hold_m:M.
+
+# Reproduction check, 14:37 UTC: the current code with the shipped options gives the committed
+# episode lines of the shipped arms on val 1960, 1962 (2026-12-24d val_1960_shipped.log) and
+# 2160 (val_2160_pace10.log), to the printed NE.
+#   PLANNER=fast $py docs/recipes/2026-12-24f/vln_eval.py seek 1 1960 /tmp/rep/a.json val
+
+# 14:53 UTC, DECLARED before the arm runs. VLN `stream` with the seek front-end (shipped stack,
+# fast planner). Arm B = FRONTIER_GAIN=0.5 FRONTIER_HOLD=2 (the hold_gain rule above). Arm A =
+# the shipped arms already committed on val 1960..2279 (320 episodes: 2026-12-24d
+# val_1960_shipped, val_2060_shipped, val_2160_pace10, val_2220_pace10; the code reproduces them,
+# above). Those episodes were used for two earlier choices (slot recovery, slot pace; neither met,
+# neither kept), not for this rule, which was screened on train only. Rule (as every one since
+# 2026-12-23): met iff ΔSR >= 0, ΔCol <= 0, and one of the two paired 95 % CIs excludes 0 in the
+# better direction. Met: the two settings become the seek front-end's default and ONE test shot
+# of arm B on 200000..200199, paired with the shipped test logs of 2026-12-23c
+# (docs/results/f3_test/2026-12-23c/test_vln_seek_fast_*.log, 30.0 %). Not met: they stay
+# opt-in, no test shot.
+for off in 1960 2040 2120 2200; do
+  FRONTIER_GAIN=0.5 FRONTIER_HOLD=2 PLANNER=fast $py docs/recipes/2026-12-24f/vln_eval.py seek 80 $off $V/val_${off}_hold_gain.json val > $V/val_${off}_hold_gain.log &
+done
+wait
