@@ -42,6 +42,11 @@ named room, and an estimate whose surroundings read as another room is refuted (
 down, with +2.5 [+0.0, +5.0] contact; the veto decides nearly every flip, both ways
 (docs/models.md, sessions of 2026-12-22 08:26 and 11:14 UTC).
 
+Opt-in `explore_gain` / `explore_hold_m` (`reasoner.seek_frontier_gain` / `_hold_m`): the
+frontier search prefers wide frontiers and keeps its pick unless another is much cheaper
+(`Explorer(gain=, hold_m=)`). Off by default: −2.2 [−6.6, +2.2] SR over 320 paired val
+episodes, 22 up, 29 down (docs/models.md, session of 2026-12-24 14:13 UTC).
+
 Nothing privileged: the instruction's text, the robot's own RGB-D and pose. Constants as fixed
 before the first run of the 2026-12-21b/c recipes (`evidence_seek.py`, `seek_stream.py`); the
 size check's in `sparkd.models.extent`, chosen on val views (docs/models.md, 2026-12-22).

@@ -46,3 +46,19 @@ for off in 1960 2040 2120 2200; do
   FRONTIER_GAIN=0.5 FRONTIER_HOLD=2 PLANNER=fast $py docs/recipes/2026-12-24f/vln_eval.py seek 80 $off $V/val_${off}_hold_gain.json val > $V/val_${off}_hold_gain.log &
 done
 wait
+# 15:00 UTC: the four processes were stopped after 45 episodes (before any outcome was read;
+# a wrong estimate of their speed) and the rest of the same 320 restarted from where each had
+# got to (the runs are deterministic; the declaration is unchanged):
+for r in "1974 66" "2053 67" "2130 70" "2208 72"; do
+  set -- $r
+  FRONTIER_GAIN=0.5 FRONTIER_HOLD=2 PLANNER=fast $py docs/recipes/2026-12-24f/vln_eval.py seek $2 $1 $V/val_${1}_hold_gain.json val > $V/val_${1}_hold_gain.log &
+done
+wait
+$py docs/recipes/2026-12-22/paired_logs.py \
+  <(cat docs/results/f3_val/2026-12-24d/val_{1960,2060}_shipped.log docs/results/f3_val/2026-12-24d/val_{2160,2220}_pace10.log) \
+  <(cat $V/*.log)
+# 15:48 UTC read (320 paired): shipped SR 34.4, Col 13.4 (ends stop/timeout/contact 145/132/43);
+# hold_gain SR 32.2, Col 15.3 (142/129/49). ΔSR -2.2 [-6.6, +2.2], ΔCol +1.9 [-1.6, +5.3];
+# 22 up, 29 down. NOT MET: both settings stay opt-in (default 0), no test shot. 235 of the 320
+# outcomes are the same; 18 timeouts became successes and 17 successes timeouts: the train
+# screen's gain did not carry over to the closed loop.
