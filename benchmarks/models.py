@@ -1,9 +1,9 @@
-"""Model performance: planner cycle (the default and the fast planner), VLM prefill/decode, streaming overhead, bridge vs prefix, the
-s1 own-map route (EgoMap update + waypoint per plan, replayed over a real val episode), the
-stall recovery's rescue trajectory, the seek front-end's step per observation and the slot
-turn's intent probe per plan.
+"""Model performance: planner cycle (the default and the fast planner), VLM prefill/decode,
+streaming overhead, bridge vs prefix, the s1 own-map route (EgoMap update + waypoint per plan,
+replayed over a real val episode), the stall recovery's rescue trajectory, the walker memory per
+plan, the seek front-end's step per observation and the slot turn's intent probe per plan.
 
-    python benchmarks/models.py [--json PATH] [--repeats N]
+    python benchmarks/models.py [--json PATH] [--repeats N] [--only all|seek|walkers]
 
 Runs on ONE core (torch.set_num_threads(1)) with the shipped checkpoints (random init if none).
 """
@@ -194,17 +194,79 @@ def route_benchmark(min_plans: int = 300) -> dict[str, dict[str, float]]:
     }
 
 
+def walker_benchmark(min_plans: int = 300) -> dict[str, dict[str, float]]:
+    """The point route's walker memory per plan (`WalkerWatch.update` + `choose`, the planner
+    process's work beside the flow's cycle) on the frames of val PointNav episodes: the robot is
+    driven by the pathfollower among the episode's people, the map and the shipped fast planner
+    (untimed) give the watch what the planner process gives it."""
+    from sparkd.models.egomap import EgoMap
+    from sparkd.models.planner import FlowPlanner, PointGoal, retime
+    from sparkd.models.walkers import WalkerWatch, memory_config
+    from sparkd.sim.controllers import make_controller
+    from sparkd.sim.episodes import make_episodes
+    from sparkd.sim.robot import world_to_robot
+    from sparkd.sim.world import World
+
+    planner = FlowPlanner.load(variant="fast")
+    ts: list[float] = []
+    dangers, episodes = 0, 0
+    for spec in make_episodes("pointnav", "val", 20):
+        world = World(spec)
+        ctrl = make_controller("pathfollower", world)
+        egomap = EgoMap()
+        egomap.reset(world.pose[:2], world.goal)
+        watch = WalkerWatch(memory_config(2.0))
+        traj = None
+        for tick in range(600):
+            if world.done:
+                break
+            if tick % 2 == 0:
+                obs = world.observe()
+                pose = world.pose
+                egomap.update(obs.depth, pose, world.time)
+                goal = world_to_robot(pose, egomap.waypoint(pose)[None])[0]
+                res = planner.plan(obs.rgb, obs.depth, PointGoal(goal), seed=tick)
+                cands = retime(res.candidates, planner.point_pace)
+                t0 = time.perf_counter()
+                watch.update(egomap, pose[:2], world.time)
+                watch.choose(res.traj, cands, res.scores, pose, world.time, goal, egomap)
+                ts.append(time.perf_counter() - t0)
+                traj = ctrl.plan(world)
+            world.step(traj)
+        dangers += watch.dangers
+        episodes += 1
+        if len(ts) >= min_plans:
+            break
+    a = np.asarray(ts) * 1e3
+    return {
+        "s1 walker memory: update + choose per plan": {
+            "p50_ms": float(np.percentile(a, 50)),
+            "p99_ms": float(np.percentile(a, 99)),
+            "mean_ms": float(a.mean()),
+            "plans": float(len(a)),
+            "dangers": float(dangers),
+            "episodes": float(episodes),
+        }
+    }
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", default=None, help="write the results here")
     ap.add_argument("--repeats", type=int, default=50)
     ap.add_argument(
-        "--only", choices=("all", "seek"), default="all", help="seek: the seek front-end alone"
+        "--only",
+        choices=("all", "seek", "walkers"),
+        default="all",
+        help="seek: the seek front-end alone; walkers: the point route's walker memory alone",
     )
     args = ap.parse_args()
     torch.set_num_threads(1)
     if args.only == "seek":
         _report(seek_benchmark(), args.json)
+        return 0
+    if args.only == "walkers":
+        _report(walker_benchmark(), args.json)
         return 0
 
     from sparkd.models.bridge import LatentBridge
@@ -273,6 +335,7 @@ def main() -> int:
         h = rng.normal(size=(k, n_l, d)).astype(np.float32)
         res[f"bridge xattn k={k}"] = timeit(lambda h=h: bridge(h), args.repeats)
     res.update(route_benchmark())
+    res.update(walker_benchmark())
     res.update(seek_benchmark())
     try:  # the planner's turn in place for slot goals: the intent probe on one slot set
         from sparkd.models.checkpoint import asset_dir
