@@ -62,3 +62,15 @@ $py docs/recipes/2026-12-22/paired_logs.py \
 # 22 up, 29 down. NOT MET: both settings stay opt-in (default 0), no test shot. 235 of the 320
 # outcomes are the same; 18 timeouts became successes and 17 successes timeouts: the train
 # screen's gain did not carry over to the closed loop.
+
+# 15:53 UTC, DECLARED before the arms run: a MEASUREMENT with no choice attached. The F3 items
+# "s1 SR >= 70 %" and "τ* by the critic lowers collisions against a random candidate" rest on
+# 200 test episodes (200000..200199: 73.5 %; Col 11.5 vs 15.5, -4.0 [-9.5, +1.5]). Both arms of
+# the shipped s1 (wall lines + walker memory; critic, and select=random) run on 200 test
+# episodes never used, 200200..200399, and are reported alone and pooled with the first 200
+# (400 paired), whatever they show. Nothing is changed on them.
+for off in 200 300; do
+  $py docs/recipes/2026-12-24e/pn_memory.py 100 $off $T/test_s1_mem_${off}.json test lines=1 memory=1 > $T/test_s1_mem_${off}.log &
+  $py docs/recipes/2026-12-24e/pn_memory.py 100 $off $T/test_s1_mem_random_${off}.json test lines=1 memory=1 select=random > $T/test_s1_mem_random_${off}.log &
+done
+wait
