@@ -13,7 +13,8 @@ from __future__ import annotations
 import argparse
 import json
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from typing import Any
 
 import numpy as np
 import torch
@@ -135,51 +136,67 @@ def seek_benchmark(min_steps: int = 300) -> dict[str, dict[str, float]]:
     return out
 
 
-def route_benchmark(min_plans: int = 300) -> dict[str, dict[str, float]]:
-    """EgoMap cost per plan on the frames of val PointNav episodes (pathfollower-driven, a plan
-    every 0.1 s, until `min_plans` plans): the mean includes the route searches (every 5th plan,
-    when off the route or when blocked)."""
-    from sparkd.models.egomap import EgoMap
-    from sparkd.models.recovery import StallRecovery
+def _driven_plans(min_plans: int) -> Iterator[tuple[Any, Any, int]]:
+    """(world, observation, tick) at every plan (0.1 s) of val PointNav episodes, the robot
+    driven by the pathfollower among the episode's people, episode after episode until
+    `min_plans` plans were given and that episode has ended."""
     from sparkd.sim.controllers import make_controller
     from sparkd.sim.episodes import make_episodes
     from sparkd.sim.world import World
 
-    ts: list[float] = []
-    searches, episodes = 0, 0
-    search_pose, start_pose, egomap = np.zeros(3), np.zeros(3), EgoMap()
+    given = 0
     for spec in make_episodes("pointnav", "val", 20):
         world = World(spec)
         ctrl = make_controller("pathfollower", world)
-        egomap = EgoMap()
-        egomap.reset(world.pose[:2], world.goal)
-        start_pose = world.pose.copy()
         traj = None
         for tick in range(600):
             if world.done:
                 break
             if tick % 2 == 0:
                 obs = world.observe()
-                t0 = time.perf_counter()
-                egomap.update(obs.depth, world.pose, world.time)
-                egomap.waypoint(world.pose)
-                ts.append(time.perf_counter() - t0)
+                yield world, obs, tick
+                given += 1
                 traj = ctrl.plan(world)
             world.step(traj)
-        searches += egomap.replans
-        episodes += 1
-        search_pose = world.pose.copy()
-        if len(ts) >= min_plans:
-            break
+        if given >= min_plans:
+            return
+
+
+def _per_plan(ts: list[float], **extra: float) -> dict[str, float]:
     a = np.asarray(ts) * 1e3
-    per_plan = {
+    out = {
         "p50_ms": float(np.percentile(a, 50)),
         "p99_ms": float(np.percentile(a, 99)),
         "mean_ms": float(a.mean()),
         "plans": float(len(a)),
-        "route_searches": float(searches),
-        "episodes": float(episodes),
     }
+    return out | {k: float(v) for k, v in extra.items()}
+
+
+def route_benchmark(min_plans: int = 300) -> dict[str, dict[str, float]]:
+    """EgoMap cost per plan on the frames of val PointNav episodes (pathfollower-driven, a plan
+    every 0.1 s, until `min_plans` plans): the mean includes the route searches (every 5th plan,
+    when off the route or when blocked)."""
+    from sparkd.models.egomap import EgoMap
+    from sparkd.models.recovery import StallRecovery
+
+    ts: list[float] = []
+    searches, episodes = 0, 0
+    start_pose, egomap, world = np.zeros(3), EgoMap(), None
+    for w, obs, _ in _driven_plans(min_plans):
+        if w is not world:  # a new episode
+            searches += egomap.replans if world is not None else 0
+            world, egomap, episodes = w, EgoMap(), episodes + 1
+            egomap.reset(w.pose[:2], w.goal)
+            start_pose = w.pose.copy()
+        t0 = time.perf_counter()
+        egomap.update(obs.depth, w.pose, w.time)
+        egomap.waypoint(w.pose)
+        ts.append(time.perf_counter() - t0)
+    assert world is not None
+    searches += egomap.replans
+    search_pose = world.pose.copy()  # where the last episode ended
+    per_plan = _per_plan(ts, route_searches=searches, episodes=episodes)
     egomap.waypoint(start_pose)  # the whole route of the last episode, on its finished map
     rec = StallRecovery()
 
@@ -202,52 +219,30 @@ def walker_benchmark(min_plans: int = 300) -> dict[str, dict[str, float]]:
     from sparkd.models.egomap import EgoMap
     from sparkd.models.planner import FlowPlanner, PointGoal, retime
     from sparkd.models.walkers import WalkerWatch, memory_config
-    from sparkd.sim.controllers import make_controller
-    from sparkd.sim.episodes import make_episodes
     from sparkd.sim.robot import world_to_robot
-    from sparkd.sim.world import World
 
     planner = FlowPlanner.load(variant="fast")
     ts: list[float] = []
     dangers, episodes = 0, 0
-    for spec in make_episodes("pointnav", "val", 20):
-        world = World(spec)
-        ctrl = make_controller("pathfollower", world)
-        egomap = EgoMap()
-        egomap.reset(world.pose[:2], world.goal)
-        watch = WalkerWatch(memory_config(2.0))
-        traj = None
-        for tick in range(600):
-            if world.done:
-                break
-            if tick % 2 == 0:
-                obs = world.observe()
-                pose = world.pose
-                egomap.update(obs.depth, pose, world.time)
-                goal = world_to_robot(pose, egomap.waypoint(pose)[None])[0]
-                res = planner.plan(obs.rgb, obs.depth, PointGoal(goal), seed=tick)
-                cands = retime(res.candidates, planner.point_pace)
-                t0 = time.perf_counter()
-                watch.update(egomap, pose[:2], world.time)
-                watch.choose(res.traj, cands, res.scores, pose, world.time, goal, egomap)
-                ts.append(time.perf_counter() - t0)
-                traj = ctrl.plan(world)
-            world.step(traj)
-        dangers += watch.dangers
-        episodes += 1
-        if len(ts) >= min_plans:
-            break
-    a = np.asarray(ts) * 1e3
-    return {
-        "s1 walker memory: update + choose per plan": {
-            "p50_ms": float(np.percentile(a, 50)),
-            "p99_ms": float(np.percentile(a, 99)),
-            "mean_ms": float(a.mean()),
-            "plans": float(len(a)),
-            "dangers": float(dangers),
-            "episodes": float(episodes),
-        }
-    }
+    egomap, watch, world = EgoMap(), WalkerWatch(memory_config(2.0)), None
+    for w, obs, tick in _driven_plans(min_plans):
+        if w is not world:  # a new episode
+            dangers += watch.dangers if world is not None else 0
+            world, egomap, episodes = w, EgoMap(), episodes + 1
+            egomap.reset(w.pose[:2], w.goal)
+            watch = WalkerWatch(memory_config(2.0))
+        pose = w.pose
+        egomap.update(obs.depth, pose, w.time)
+        goal = world_to_robot(pose, egomap.waypoint(pose)[None])[0]
+        res = planner.plan(obs.rgb, obs.depth, PointGoal(goal), seed=tick)
+        cands = retime(res.candidates, planner.point_pace)
+        t0 = time.perf_counter()
+        watch.update(egomap, pose[:2], w.time)
+        watch.choose(res.traj, cands, res.scores, pose, w.time, goal, egomap)
+        ts.append(time.perf_counter() - t0)
+    dangers += watch.dangers
+    per_plan = _per_plan(ts, dangers=dangers, episodes=episodes)
+    return {"s1 walker memory: update + choose per plan": per_plan}
 
 
 def main() -> int:
