@@ -74,3 +74,18 @@ for off in 200 300; do
   $py docs/recipes/2026-12-24e/pn_memory.py 100 $off $T/test_s1_mem_random_${off}.json test lines=1 memory=1 select=random > $T/test_s1_mem_random_${off}.log &
 done
 wait
+# 16:33 UTC, declared before it runs (a measurement, no choice): the pathfollower on the same
+# 200 new test episodes, for the F3 item "a lower collision rate than the pathfollower on the
+# same episodes".
+$py docs/recipes/2026-12-24f/pf_test.py 200 200 $T/test_pathfollower_200.json
+python3 docs/recipes/2026-12-24e/pair.py $T/test_s1_mem_random_200.json,$T/test_s1_mem_random_300.json $T/test_s1_mem_200.json,$T/test_s1_mem_300.json
+python3 docs/recipes/2026-12-24e/pair.py $T/test_pathfollower_200.json $T/test_s1_mem_200.json,$T/test_s1_mem_300.json
+E=docs/results/f3_test/2026-12-24e
+python3 docs/recipes/2026-12-24e/pair.py $E/test_s1_mem_random_0.json,$E/test_s1_mem_random_100.json,$T/test_s1_mem_random_200.json,$T/test_s1_mem_random_300.json \
+  $E/test_s1_mem_0.json,$E/test_s1_mem_50.json,$E/test_s1_mem_100.json,$E/test_s1_mem_150.json,$T/test_s1_mem_200.json,$T/test_s1_mem_300.json
+# Results (16:34 UTC), reported as declared:
+#   new test 200200..200399: s1 SR 69.0 [62.5, 75.0], Col 16.5 [11.5, 21.5]; random arm SR 66.5,
+#   Col 20.5; critic - random Col -4.0 [-10.0, +2.0], SR +2.5 [-5.0, +10.0]; pathfollower SR 52.0,
+#   Col 47.5 (s1 - pathfollower Col -31.0 [-38.0, -23.5]).
+#   pooled 400 (200000..200399): s1 SR 71.2 [66.8, 75.8], Col 14.0 [10.8, 17.5]; critic - random
+#   Col -4.0 [-8.2, +0.2], SR +1.2 [-4.0, +6.2].
