@@ -154,6 +154,9 @@ class PlannerSettings(Section):
     # furthest towards the goal replaces it (no escapes off the plan's way)
     walker_memory: bool = True
     walker_keep_s: float = Field(default=2.0, gt=0)
+    # slot goals: the same memory (its `walker_keep_s`), with progress along τ*'s own way in
+    # place of the goal (`sparkd.models.walkers.slot_goal`), on a map of its own
+    slot_walker_memory: bool = False
     # the shipped planner to run: "fast" (a vector field of width 64 distilled from the wide
     # one, `sparkd train distill`; the default since 2026-12-23) or "wide" (width 128, the one
     # the bridges were trained against; "default" is its old name); `checkpoint` (a folder)

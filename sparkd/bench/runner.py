@@ -351,7 +351,7 @@ def models_in_use(task: str = "pointnav") -> dict[str, str]:
     or "checkpoint:PATH", then the shims that are on ("turn", "slot_turn" or "slot_turn:PATH" for
     another intent probe, "slot_recovery"; for pointnav, whose point route alone they change, the layout prior when it
     is on ("wall_lines", or "layout_prior" / "layout_prior:PATH" for the learned one) and
-    "walker_memory"), comma-separated; reasoner: "shipped", or the checkpoints that replace the shipped ones
+    "walker_memory"; for the other tasks "slot_walker_memory"), comma-separated; reasoner: "shipped", or the checkpoints that replace the shipped ones
     ("vlm:PATH", "hf:PATH", "bridge:PATH", "meanpool:PATH", "front_end:seek", "detector:PATH",
     "seek_size_check", "seek_turn_clamp_deg:DEG", "seek_room_net" or "seek_room_net:PATH",
     "seek_route_memory", "seek_wall_lines", "seek_frontier_gain:G", "seek_frontier_hold_m:M",
@@ -400,6 +400,8 @@ def models_in_use(task: str = "pointnav") -> dict[str, str]:
                 planner.append("layout_prior" if path is None else f"layout_prior:{path}")
         if p.walker_memory:
             planner.append("walker_memory")
+    if task != "pointnav" and p.slot_walker_memory:  # slot goals: what it changes
+        planner.append("slot_walker_memory")
     return {"planner": ",".join(planner), "reasoner": ",".join(parts) or "shipped"}
 
 

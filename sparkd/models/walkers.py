@@ -25,6 +25,10 @@ UTC"): they lead the robot into people its 90° camera does not see. Without the
 (`memory_config`: the flow's own unvetoed candidates are the only options, tracks kept 2 s) it is
 the opt-in walker memory of `s1` (`planner.walker_memory`; `run_pointnav(...,
 walkers=memory_config())`; docs/models.md, "Session of 2026-12-24 11:31 UTC").
+
+Slot (VLN) goals have no point to make progress towards: `slot_goal(τ*)` stands in for it, the
+way τ* itself heads, so the re-pick keeps the clear candidate that goes furthest along the plan
+the slots asked for (`planner.slot_walker_memory`, `run_vln(..., walkers=memory_config())`).
 """
 
 from __future__ import annotations
@@ -69,6 +73,18 @@ def memory_config(keep_s: float = 2.0) -> WatchConfig:
     """The walker memory of `s1` (`planner.walker_memory`): tracks kept `keep_s` after they were
     last seen, used only to re-pick among the flow's own unvetoed candidates (no escapes)."""
     return WatchConfig(escape_headings=(), escape_stand=False, keep_s=keep_s)
+
+
+FORWARD = np.array([1.0, 0.0])  # `slot_goal` of a τ* that barely moves: straight ahead
+MOVES_M = 0.1  # …shorter than this from the robot
+
+
+def slot_goal(executed: np.ndarray) -> np.ndarray:
+    """The robot-frame point a slot plan's re-pick makes progress towards: the end of τ*
+    (`executed`, (H, ≥ 2) as it will be executed), or straight ahead when τ* ends within
+    `MOVES_M` of the robot (standing, turning in place)."""
+    end = np.asarray(executed, np.float64)[-1, :2]
+    return end if float(np.hypot(*end)) >= MOVES_M else FORWARD.copy()
 
 
 @dataclass

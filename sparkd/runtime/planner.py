@@ -166,6 +166,7 @@ class PlannerOptions:
     slot_recovery: bool = False  # slot goals: step off what a stalled robot is pressed against
     walker_memory: bool = True  # point route: re-pick τ* clear of the walkers seen
     walker_keep_s: float = 2.0  # …kept this long after they were last seen
+    slot_walker_memory: bool = False  # slot goals: the same, along τ*'s own way
     variant: str = "fast"  # the shipped planner: "fast" or "wide" ("default": wide's old name)
     # Benchmark workers only: under the sim clock, ack a planning tick at once and compute its
     # plan on a thread while the driver steps its world, releasing it before the next tick's
@@ -208,7 +209,7 @@ def main(comp: Component) -> None:
     from sparkd.models.obs import MotionHistory
     from sparkd.models.planner import FlowPlanner, PointGoal, SlotGoal, retime
     from sparkd.models.recovery import RouteTurn, SlotRecovery, StallRecovery, slot_map
-    from sparkd.models.walkers import WalkerWatch, memory_config
+    from sparkd.models.walkers import WalkerWatch, memory_config, slot_goal
 
     torch.manual_seed(0)  # a model without a shipped checkpoint is the same random one everywhere
 
@@ -247,6 +248,8 @@ def main(comp: Component) -> None:
     slot_turn_errors = [0]  # slots the probe could not read (counted, logged)
     # slot goals: the step off an obstacle, on a map of its own (per episode, no goal)
     slot_rescue = SlotRecovery() if opts.slot_recovery else None
+    # slot goals: the walkers seen, for a re-pick of τ* along its own way (on that map)
+    slot_watch = WalkerWatch(memory_config(opts.walker_keep_s)) if opts.slot_walker_memory else None
     slot_egomap: EgoMap | None = None
     slot_map_episode: str | None = None
     map_episode: str | None = None  # the episode the own map belongs to
@@ -270,6 +273,8 @@ def main(comp: Component) -> None:
         "slot_recoveries_refused": float(slot_rescue.refused if slot_rescue is not None else 0),
         "walker_dangers": float(watch.dangers if watch is not None else 0),
         "walker_repicks": float(watch.replaced if watch is not None else 0),
+        "slot_walker_dangers": float(slot_watch.dangers if slot_watch is not None else 0),
+        "slot_walker_repicks": float(slot_watch.replaced if slot_watch is not None else 0),
     }
     assert comp.control is not None
     control = comp.control
@@ -370,17 +375,29 @@ def main(comp: Component) -> None:
             )
             if pick is not None and rescue is None:
                 rescue = pick
-        if slot_rescue is not None and isinstance(goal, SlotGoal):
-            pose = np.asarray(obs.pose, np.float64)
+        if isinstance(goal, SlotGoal) and (slot_rescue is not None or slot_watch is not None):
+            pose, stamp = np.asarray(obs.pose, np.float64), float(obs.stamp)
             if slot_egomap is None or slot_map_episode != ctl.episode_id:
                 slot_map_episode = ctl.episode_id
                 slot_egomap = slot_map(fov, pose)
-                slot_rescue.reset()
-            slot_egomap.update(depth, pose, float(obs.stamp))
-            off = slot_rescue.step(
-                float(obs.stamp), pose, slot_egomap, res.traj if rescue is None else rescue
-            )
-            rescue = rescue if off is None else off
+                for part in (slot_rescue, slot_watch):
+                    if part is not None:
+                        part.reset()
+            slot_egomap.update(depth, pose, stamp)
+            if slot_watch is not None:  # as `run_vln`: a re-pick gives way to a turn
+                slot_watch.update(slot_egomap, pose[:2], stamp)
+                cands = retime(res.candidates, planner.slot_pace)
+                goal_xy = slot_goal(res.traj)
+                pick = slot_watch.choose(
+                    res.traj, cands, res.scores, pose, stamp, goal_xy, slot_egomap
+                )
+                if pick is not None and rescue is None:
+                    rescue = pick
+            if slot_rescue is not None:
+                off = slot_rescue.step(
+                    stamp, pose, slot_egomap, res.traj if rescue is None else rescue
+                )
+                rescue = rescue if off is None else off
         measured = wall.now() - t0
         available = now + (measured if comp.sim is None else lat.cost("plan", measured))
         return PlanTraj(

@@ -30,7 +30,7 @@ from sparkd.models.recovery import (
 )
 from sparkd.models.room_net import RoomRecogniser
 from sparkd.models.vlm import VlmReasoner
-from sparkd.models.walkers import WalkerWatch, WatchConfig
+from sparkd.models.walkers import WalkerWatch, WatchConfig, slot_goal
 
 PLAN_EVERY = 2  # ticks (0.1 s)
 STOP_RADIUS = 0.6  # s1 stops this close to its point goal
@@ -194,6 +194,7 @@ def run_vln(
     slot_turn: SlotTurn | None = None,
     room_net: RoomRecogniser | None = None,
     slot_recovery: SlotRecovery | None = None,
+    walkers: WatchConfig | None = None,
 ) -> tuple[EpisodeResult, float]:
     """VLN `stream`; returns the result and the early-vs-full heading agreement of its cycles.
 
@@ -210,6 +211,9 @@ def run_vln(
     `slot_turn`: the planner's rotation shim for slot goals (`sparkd.models.intent`), reset here.
     `slot_recovery`: the planner's step off an obstacle the stalled robot is pressed against
     (`sparkd.models.recovery.SlotRecovery`), on its own map of the robot's depth; reset here.
+    `walkers`: the planner's walker memory for slot goals (`WalkerWatch` on that own map): τ* is
+    re-picked among the unvetoed candidates when it passes too near a walker seen, progress
+    measured along τ*'s own way (`slot_goal`); before the recovery, as in the planner process.
     """
     from sparkd.runtime.simulator import says_stop
     from sparkd.sim.world import World
@@ -220,6 +224,8 @@ def run_vln(
     own_map = None
     if slot_recovery is not None:
         slot_recovery.reset()
+    watch = WalkerWatch(walkers) if walkers is not None else None
+    if slot_recovery is not None or watch is not None:
         own_map = slot_map(float(world.settings.sim.fov_deg), world.pose)
     seeker = None
     if detector is not None:
@@ -268,12 +274,19 @@ def run_vln(
                 slots = bridge(np.stack(hidden[: min(k, len(hidden))]))
             if slots is not None:
                 obs = world.observe()
-                traj = planner.plan(obs.rgb, obs.depth, SlotGoal(slots), seed=tick).traj
-                if slot_turn is not None:
-                    turn = slot_turn.step(slots)
-                    traj = traj if turn is None else turn
-                if slot_recovery is not None and own_map is not None:
+                res = planner.plan(obs.rgb, obs.depth, SlotGoal(slots), seed=tick)
+                traj = res.traj
+                turn = slot_turn.step(slots) if slot_turn is not None else None
+                traj = traj if turn is None else turn
+                if own_map is not None:
                     own_map.update(obs.depth, world.pose, t)
+                if watch is not None and own_map is not None:
+                    watch.update(own_map, world.pose[:2], t)
+                    cands = retime(res.candidates, planner.slot_pace)
+                    goal = slot_goal(res.traj)
+                    pick = watch.choose(res.traj, cands, res.scores, world.pose, t, goal, own_map)
+                    traj = traj if pick is None or turn is not None else pick  # a turn goes first
+                if slot_recovery is not None and own_map is not None:
                     off = slot_recovery.step(t, world.pose, own_map, traj)
                     traj = traj if off is None else off
         world.step(traj)

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Session of 2026-12-24 16:52 UTC. Commands in the order they ran; each declaration or rule was
+# written here, with the time `date` printed, before the run it governs.
+set -euo pipefail
+py=.venv/bin/python
+V=docs/results/f3_val/2026-12-24g
+T=docs/results/f3_test/2026-12-24g
+mkdir -p $V $T
+
+# Why: s1's walker memory (2026-12-24e) cut PointNav contacts by a third (Col -5.6 [-9.2, -2.3]
+# over 480 paired val episodes), but slot (VLN) goals do not use it, and the seek front-end's
+# VLN episodes end in a contact in 13.4 % of val 1960..2279 (43 of 320). Built: the same memory
+# for slot goals, with progress measured along tau*'s own way (`slot_goal`) in place of the
+# point goal; `run_vln(..., walkers=memory_config())`, `planner.slot_walker_memory` (off).
+# Smoke (used val 1960..1962, before the declaration; no outcome of the block was read beyond
+# these three, which the arm below reruns unchanged): 1960 11 dangers / 6 re-picks, 1961 none
+# (its episode line equals the shipped one), 1962 4 / 4.
+#   SLOT_WALKERS=1 PLANNER=fast $py docs/recipes/2026-12-24g/vln_eval.py seek 3 1960 /tmp/sw/a.json val
+
+# 16:56 UTC, DECLARED before the arm runs. VLN `stream` with the seek front-end (shipped stack,
+# fast planner). Arm B = SLOT_WALKERS=1. Arm A = the shipped arms already committed on val
+# 1960..2279 (320 episodes: 2026-12-24d val_1960_shipped, val_2060_shipped, val_2160_pace10,
+# val_2220_pace10; the code reproduces them, checked 2026-12-24f at 14:37 UTC; arm B's code path
+# with SLOT_WALKERS unset is unchanged). Those episodes served three earlier choices (slot
+# recovery, slot pace, frontier gain/hold; none met, none kept), none of them this rule. Rule
+# (as every one since 2026-12-23): met iff dSR >= 0, dCol <= 0, and one of the two paired 95 %
+# CIs excludes 0 in the better direction. Met: `planner.slot_walker_memory` becomes the default
+# and ONE test shot of arm B on VLN test 200000..200199, paired with the shipped test logs
+# (2026-12-23b/c test_vln_seek_fast_{0,50,100,150}.log, 30.0 %). Not met: it stays opt-in, no
+# test shot.
+for off in 1960 2040 2120 2200; do
+  SLOT_WALKERS=1 PLANNER=fast $py docs/recipes/2026-12-24g/vln_eval.py seek 80 $off $V/val_${off}_walkers.json val > $V/val_${off}_walkers.log &
+done
+wait
+$py docs/recipes/2026-12-22/paired_logs.py \
+  <(cat docs/results/f3_val/2026-12-24d/val_{1960,2060}_shipped.log docs/results/f3_val/2026-12-24d/val_{2160,2220}_pace10.log) \
+  <(cat $V/val_{1960,2040,2120,2200}_walkers.log)
