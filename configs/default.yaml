@@ -39,6 +39,7 @@ planner:
   slot_recovery: false  # slot goals: a stalled robot pressed against a seen obstacle steps off it
   walker_memory: true   # with route: re-pick tau* among the flow's candidates clear of the walkers seen
   walker_keep_s: 2.0    # walker_memory: how long a walker out of view is remembered (s)
+  slot_walker_memory: false  # slot goals: the same re-pick, along tau*'s own way (opt-in)
   variant: fast         # shipped planner: fast (vector field distilled to width 64) | wide (128)
   checkpoint: null      # planner checkpoint folder (null = the shipped variant)
   critic_checkpoint: null  # safety critic checkpoint folder (null = shipped)

@@ -183,6 +183,17 @@ def test_the_slot_recovery_through_components(tmp_path: Path) -> None:
     assert rows["on"]["trace_hash"] != rows["off"]["trace_hash"]
 
 
+def test_the_slot_walker_memory_through_components(tmp_path: Path) -> None:
+    """`planner.slot_walker_memory`: the planner process keeps slot plans clear of the walkers
+    its camera saw, re-picking τ* along its own way. On val episode 1960 a walker comes at the
+    robot in its first seconds, so the same episode is driven differently with the memory, and
+    its row names it."""
+    on = {"SPARKD_PLANNER__SLOT_WALKER_MEMORY": "true"}
+    rows = _seek_val_rows(tmp_path, 1960, {"off": {}, "on": on})
+    assert rows["off"]["planner"] == "fast" and rows["on"]["planner"] == "fast,slot_walker_memory"
+    assert rows["on"]["trace_hash"] != rows["off"]["trace_hash"]
+
+
 def test_the_walker_memory_through_components(tmp_path: Path) -> None:
     """`planner.walker_memory` (on by default): the planner process tracks the walkers its camera
     saw and re-picks τ* among the flow's own candidates when τ* runs into one's prediction. On

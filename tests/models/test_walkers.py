@@ -6,7 +6,7 @@ import numpy as np
 from depth_frames import F, frame
 
 from sparkd.models.egomap import EgoMap
-from sparkd.models.walkers import WalkerWatch, WatchConfig, memory_config
+from sparkd.models.walkers import WalkerWatch, WatchConfig, memory_config, slot_goal
 
 
 def person(depth: float, lateral: float = 0.0, width: float = 0.5) -> tuple[int, int, float, float]:
@@ -127,6 +127,24 @@ def test_the_walker_memory_only_re_picks_among_the_flows_unvetoed_candidates() -
     assert (
         watch.tracks == [] and watch.choose(cands[0], cands, np.zeros(3), pose, 3.5, goal) is None
     )
+
+
+def test_a_slot_plan_is_re_picked_along_its_own_way() -> None:
+    """Slot goals have no point to go to: `slot_goal` is τ*'s end (straight ahead when τ* barely
+    moves), so of the clear candidates the one nearest τ*'s way replaces it: the left one for a
+    τ* bearing left into the walker, the right one for a τ* bearing right."""
+    pose = np.array([0.0, 0.0, 0.0])
+    watch = watched([frame([person(3.0 - 0.05 * k)]) for k in range(10)], pose)  # 0.5 m/s at it
+    watch.cfg = memory_config()
+    cands = straight_and_aside()
+    t = (np.arange(12) + 1) * 0.25
+    for side, want in ((0.1, 1), (-0.1, 2)):
+        tau = np.stack([0.5 * t, side * t, 0 * t], 1).astype(np.float32)
+        assert float(watch.clearance(tau[None], pose, 0.9)[0]) < watch.cfg.danger_m
+        assert np.allclose(slot_goal(tau), tau[-1, :2])
+        got = watch.choose(tau, cands, np.zeros(3), pose, 0.9, slot_goal(tau))
+        assert got is not None and np.allclose(got, cands[want])
+    assert np.allclose(slot_goal(np.zeros((12, 3))), [1.0, 0.0])  # standing: ahead
 
 
 def test_escapes_keep_off_seen_walls_and_model_the_turn() -> None:

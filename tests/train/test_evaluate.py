@@ -87,3 +87,34 @@ def test_run_vln_cycles_never_overlap_and_a_stop_answer_ends_the_episode() -> No
         assert stops[0] == len(cycles) - 1 and r.end_reason == "stop"
     else:
         assert r.end_reason in ("timeout", "collision")
+
+
+def test_run_vln_keeps_slot_plans_clear_of_the_walkers_seen(monkeypatch: Any) -> None:
+    """`run_vln(..., walkers=memory_config())`: the planner's walker memory for slot goals. On
+    val episode 1960 (seek front-end) a walker comes at the robot in its first seconds: τ* is
+    re-picked, so the robot drives elsewhere than without the memory."""
+    import sparkd.train.evaluate as evaluate
+    from sparkd.models.detector import TargetDetector
+    from sparkd.models.walkers import WalkerWatch, memory_config
+
+    made: list[WalkerWatch] = []
+
+    class Recorded(WalkerWatch):
+        def __init__(self, *a: Any, **k: Any) -> None:
+            super().__init__(*a, **k)
+            made.append(self)
+
+    monkeypatch.setattr(evaluate, "WalkerWatch", Recorded)
+    spec = make_episodes("vln", "val", 1, seed_offset=1960)[0]
+    spec = dataclasses.replace(spec, max_steps=40)  # 2 s of sim time
+    from sparkd.models.checkpoint import asset_dir
+
+    bridge = LatentBridge.load(str(asset_dir("bridge_label")))  # the seek front-end's bridge
+    models = VlmReasoner.load(), bridge, FlowPlanner.load(variant="fast")
+    det = TargetDetector.load()
+    off, _ = run_vln(spec, *models, detector=det)
+    assert made == []
+    on, _ = run_vln(spec, *models, detector=det, walkers=memory_config())
+    (watch,) = made
+    assert watch.dangers > 0 and watch.replaced > 0
+    assert on.geodesic_end != off.geodesic_end
