@@ -117,7 +117,8 @@ def test_rows_of_the_wide_planner_under_its_old_name_resume_as_wide(tmp_path: Pa
 
 def test_the_rows_name_what_the_point_route_runs(monkeypatch: pytest.MonkeyPatch) -> None:
     """`models_in_use(task)`: the layout prior and the walker memory change only the point
-    route, so PointNav rows name them and VLN rows do not; a learned prior is named as such."""
+    route, so PointNav rows name them and VLN rows do not (and the other way round for the slot
+    goals' walker memory); a learned prior is named as such."""
     from sparkd.bench.runner import models_in_use
 
     for name in [k for k in os.environ if k.startswith("SPARKD_PLANNER__")]:
@@ -132,4 +133,8 @@ def test_the_rows_name_what_the_point_route_runs(monkeypatch: pytest.MonkeyPatch
     assert models_in_use("pointnav")["planner"] == "fast"
     monkeypatch.setenv("SPARKD_PLANNER__ROUTE", "false")  # no route: nothing of it runs
     monkeypatch.setenv("SPARKD_PLANNER__WALKER_MEMORY", "true")
+    assert models_in_use("pointnav")["planner"] == "fast"
+    # the slot goals' walker memory changes only slot plans: VLN rows name it, PointNav rows not
+    monkeypatch.setenv("SPARKD_PLANNER__SLOT_WALKER_MEMORY", "true")
+    assert models_in_use("vln")["planner"] == "fast,slot_walker_memory"
     assert models_in_use("pointnav")["planner"] == "fast"
