@@ -213,24 +213,30 @@ def route_benchmark(min_plans: int = 300) -> dict[str, dict[str, float]]:
 
 def walker_benchmark(min_plans: int = 300) -> dict[str, dict[str, float]]:
     """The point route's walker memory per plan (`WalkerWatch.update` + `choose`, the planner
-    process's work beside the flow's cycle) on the frames of val PointNav episodes: the robot is
+    process's work beside the flow's cycle), and the slot goals' (the same on a map of its own,
+    whose update it pays for, with `slot_goal`) on the frames of val PointNav episodes: the robot is
     driven by the pathfollower among the episode's people, the map and the shipped fast planner
     (untimed) give the watch what the planner process gives it."""
     from sparkd.models.egomap import EgoMap
     from sparkd.models.planner import FlowPlanner, PointGoal, retime
-    from sparkd.models.walkers import WalkerWatch, memory_config
+    from sparkd.models.recovery import slot_map
+    from sparkd.models.walkers import WalkerWatch, memory_config, slot_goal
     from sparkd.sim.robot import world_to_robot
 
     planner = FlowPlanner.load(variant="fast")
     ts: list[float] = []
-    dangers, episodes = 0, 0
+    ts_slot: list[float] = []  # the slot goals' memory: its own map's update too
+    dangers, slot_dangers, episodes = 0, 0, 0
     egomap, watch, world = EgoMap(), WalkerWatch(memory_config(2.0)), None
+    own, slot_watch = EgoMap(), WalkerWatch(memory_config(2.0))
     for w, obs, tick in _driven_plans(min_plans):
         if w is not world:  # a new episode
-            dangers += watch.dangers if world is not None else 0
+            if world is not None:
+                dangers, slot_dangers = dangers + watch.dangers, slot_dangers + slot_watch.dangers
             world, egomap, episodes = w, EgoMap(), episodes + 1
             egomap.reset(w.pose[:2], w.goal)
             watch = WalkerWatch(memory_config(2.0))
+            own, slot_watch = slot_map(90.0, w.pose), WalkerWatch(memory_config(2.0))
         pose = w.pose
         egomap.update(obs.depth, pose, w.time)
         goal = world_to_robot(pose, egomap.waypoint(pose)[None])[0]
@@ -240,9 +246,22 @@ def walker_benchmark(min_plans: int = 300) -> dict[str, dict[str, float]]:
         watch.update(egomap, pose[:2], w.time)
         watch.choose(res.traj, cands, res.scores, pose, w.time, goal, egomap)
         ts.append(time.perf_counter() - t0)
-    dangers += watch.dangers
-    per_plan = _per_plan(ts, dangers=dangers, episodes=episodes)
-    return {"s1 walker memory: update + choose per plan": per_plan}
+        # the same plan as a slot plan's: the planner process's work for `slot_walker_memory`
+        cands = retime(res.candidates, planner.slot_pace)
+        t0 = time.perf_counter()
+        own.update(obs.depth, pose, w.time)
+        slot_watch.update(own, pose[:2], w.time)
+        slot_watch.choose(res.traj, cands, res.scores, pose, w.time, slot_goal(res.traj), own)
+        ts_slot.append(time.perf_counter() - t0)
+    dangers, slot_dangers = dangers + watch.dangers, slot_dangers + slot_watch.dangers
+    return {
+        "s1 walker memory: update + choose per plan": _per_plan(
+            ts, dangers=dangers, episodes=episodes
+        ),
+        "slot walker memory: own map + update + choose per plan": _per_plan(
+            ts_slot, dangers=slot_dangers, episodes=episodes
+        ),
+    }
 
 
 def main() -> int:
@@ -253,7 +272,7 @@ def main() -> int:
         "--only",
         choices=("all", "seek", "walkers"),
         default="all",
-        help="seek: the seek front-end alone; walkers: the point route's walker memory alone",
+        help="seek: the seek front-end alone; walkers: the walker memories (point route, slots)",
     )
     args = ap.parse_args()
     torch.set_num_threads(1)

@@ -35,3 +35,26 @@ wait
 $py docs/recipes/2026-12-22/paired_logs.py \
   <(cat docs/results/f3_val/2026-12-24d/val_{1960,2060}_shipped.log docs/results/f3_val/2026-12-24d/val_{2160,2220}_pace10.log) \
   <(cat $V/val_{1960,2040,2120,2200}_walkers.log)
+# 17:51 UTC read (320 paired): shipped SR 34.4, Col 13.4 (ends stop/timeout/contact 145/132/43);
+# slot walker memory SR 36.2, Col 10.3 (160/127/33). dSR +1.9 [-2.8, +6.6], dCol -3.1 [-6.9,
+# +0.6]; 31 up, 25 down. Both point the better way, neither CI excludes 0: NOT MET. The option
+# stays opt-in (`planner.slot_walker_memory: false`), no test shot. The memory saw a danger in
+# 290 of the 320 episodes (13502 dangers, 3647 re-picks).
+
+# Cost, 17:52 UTC, idle host (nothing else running): the slot memory per plan, its own map's
+# update included, beside the point route's (same 391 pathfollower-driven val PointNav plans).
+$py benchmarks/models.py --only walkers --json runs/perf/walkers_2026-12-24g.json
+
+# 17:52 UTC, DECLARED before the arms run: a MEASUREMENT with no choice attached. The F3 item
+# "tau* by the critic lowers collisions against a random candidate" rests on 400 test episodes
+# (200000..200399: critic - random Col -4.0 [-8.2, +0.2]). Both arms of the shipped s1 (critic,
+# and select=random) run on 200 test episodes never used, 200400..200599, and are reported
+# alone and pooled with the first 400 (600 paired). This is the last extension of that
+# measurement (the third look at it): the pooled 600 figure is the final one, whatever it
+# says, and it is reported with the 95 % CI and, for the three looks, a 98.3 % CI (0.05 / 3).
+# Nothing is changed on it.
+for off in 400 500; do
+  $py docs/recipes/2026-12-24e/pn_memory.py 100 $off $T/test_s1_mem_${off}.json test lines=1 memory=1 > $T/test_s1_mem_${off}.log &
+  $py docs/recipes/2026-12-24e/pn_memory.py 100 $off $T/test_s1_mem_random_${off}.json test lines=1 memory=1 select=random > $T/test_s1_mem_random_${off}.log &
+done
+wait
