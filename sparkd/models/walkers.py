@@ -29,6 +29,9 @@ walkers=memory_config())`; docs/models.md, "Session of 2026-12-24 11:31 UTC").
 Slot (VLN) goals have no point to make progress towards: `slot_goal(τ*)` stands in for it, the
 way τ* itself heads, so the re-pick keeps the clear candidate that goes furthest along the plan
 the slots asked for (`planner.slot_walker_memory`, `run_vln(..., walkers=memory_config())`).
+Off by default: on 320 paired val VLN episodes +1.9 [−2.8, +6.6] SR and −3.1 [−6.9, +0.6]
+contact points, both the better way, neither significant (docs/models.md, "Session of 2026-12-24
+16:52 UTC").
 """
 
 from __future__ import annotations
