@@ -58,3 +58,12 @@ for off in 400 500; do
   $py docs/recipes/2026-12-24e/pn_memory.py 100 $off $T/test_s1_mem_random_${off}.json test lines=1 memory=1 select=random > $T/test_s1_mem_random_${off}.log &
 done
 wait
+
+# 17:53 UTC, a diagnostic (used val seeds 9600.., the recogniser's calibration scenes; nothing
+# chosen on it): what pooling the room recogniser's blocks per room would give with perfect
+# room extents (the blocks' true room kinds), from m frames that show the room.
+$py docs/recipes/2026-12-24g/room_pool.py $V/room_pool_9600.json
+# read 17:56 UTC: block accuracy 54.6 %; pooled room accuracy m=1 44.3 % (325 rooms), m=3
+# 65.4 % (306), m=10 84.8 % (145). At m=10 the named kind's pooled share is >= 0.24 for 90 %
+# of rooms of that kind, and <= 0.13 for 90 % of (room, other kind) pairs. Reading corner
+# 1 of 9, dining area 10 of 17 at m=10; hallway, lounge and office area all right.
