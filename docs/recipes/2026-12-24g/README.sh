@@ -67,3 +67,15 @@ $py docs/recipes/2026-12-24g/room_pool.py $V/room_pool_9600.json
 # 65.4 % (306), m=10 84.8 % (145). At m=10 the named kind's pooled share is >= 0.24 for 90 %
 # of rooms of that kind, and <= 0.13 for 90 % of (room, other kind) pairs. Reading corner
 # 1 of 9, dining area 10 of 17 at m=10; hallway, lounge and office area all right.
+# 18:35 UTC read. New 200 (200400..200599): s1 SR 69.5 %, Col 14.5 %; random arm Col 16.0 %;
+# critic - random Col -1.5 [-7.5, +4.5]. Pooled 600 (200000..200599, the final figure, as
+# declared): s1 SR 70.7 % [67.0, 74.2], Col 14.2 % [11.5, 17.0]; critic - random Col -3.2
+# [-6.5, +0.2] (95 %), [-7.2, +1.0] (98.3 %): not significant. No further extension.
+#   docs/recipes/2026-12-24e/pair.py RANDOM_JSONS CRITIC_JSONS (2026-12-24e, -f, -g files)
+
+# 18:35 UTC, the extents diagnostic on 20 more used val episodes (1966..1985), door closing
+# 1.6 m and 2.4 m (the first run, 1960..1965 at 1.6 m: 12 snapshots, purity 0.94, p10 0.74).
+for c in 16 24; do
+  $py docs/recipes/2026-12-24g/room_extents.py 20 1966 $V/room_extents_1966_close$c.json ${c:0:1}.${c:1:1} > $V/room_extents_1966_close$c.log &
+done
+wait
