@@ -67,6 +67,13 @@ $py docs/recipes/2026-12-24g/room_pool.py $V/room_pool_9600.json
 # 65.4 % (306), m=10 84.8 % (145). At m=10 the named kind's pooled share is >= 0.24 for 90 %
 # of rooms of that kind, and <= 0.13 for 90 % of (room, other kind) pairs. Reading corner
 # 1 of 9, dining area 10 of 17 at m=10; hallway, lounge and office area all right.
+
+# 17:58 UTC, the other half (used val 1960..1965, a first look; nothing chosen on it): does the
+# own map split into the true rooms? A passive wall-lines map of the seeker's frames, door gaps
+# closed by 1.6 m, segmented every 10 s against the scene's room boxes.
+$py docs/recipes/2026-12-24g/room_extents.py 6 1960 $V/room_extents_1960_close16.json
+# read 18:06 UTC: 12 snapshots, cell-weighted purity 0.94 (p10 0.74); 1964 merged 3 rooms into
+# one component (purity 0.66), 1965 split its 2 rooms right.
 # 18:35 UTC read. New 200 (200400..200599): s1 SR 69.5 %, Col 14.5 %; random arm Col 16.0 %;
 # critic - random Col -1.5 [-7.5, +4.5]. Pooled 600 (200000..200599, the final figure, as
 # declared): s1 SR 70.7 % [67.0, 74.2], Col 14.2 % [11.5, 17.0]; critic - random Col -3.2
