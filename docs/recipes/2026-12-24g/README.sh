@@ -81,8 +81,9 @@ $py docs/recipes/2026-12-24g/room_extents.py 6 1960 $V/room_extents_1960_close16
 #   docs/recipes/2026-12-24e/pair.py RANDOM_JSONS CRITIC_JSONS (2026-12-24e, -f, -g files)
 
 # 18:35 UTC, the extents diagnostic on 20 more used val episodes (1966..1985), door closing
-# 1.6 m and 2.4 m (the first run, 1960..1965 at 1.6 m: 12 snapshots, purity 0.94, p10 0.74).
-for c in 16 24; do
-  $py docs/recipes/2026-12-24g/room_extents.py 20 1966 $V/room_extents_1966_close$c.json ${c:0:1}.${c:1:1} > $V/room_extents_1966_close$c.log &
-done
+# 2.4 m; and at 1.6 m with POOL=1 (added 18:38 UTC: the recogniser's blocks pooled per
+# component, the end-to-end reading; the segmentation figures are the same code path), which
+# replaced a plain 1.6 m run stopped after 3 episodes.
+$py docs/recipes/2026-12-24g/room_extents.py 20 1966 $V/room_extents_1966_close24.json 2.4 > $V/room_extents_1966_close24.log &
+POOL=1 $py docs/recipes/2026-12-24g/room_extents.py 20 1966 $V/room_extents_1966_close16_pool.json 1.6 > $V/room_extents_1966_close16_pool.log &
 wait

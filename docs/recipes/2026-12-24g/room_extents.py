@@ -13,10 +13,17 @@ source, which maps wall-high cells) is segmented every 10 s of an episode:
 Against the scene's room boxes (privileged, for this diagnostic only): a component's purity (the
 share of its cells in its majority room), cell-weighted, and how many components a room's seen
 cells fall into (>= 1 m^2 of that room in the component). Nothing is chosen on it.
+
+POOL=1: also the end-to-end reading the search and the veto would use. Every seeker step the
+shipped room recogniser's blocks are placed at their own depth (as `RoomEvidence` places them);
+at a snapshot each block point on a component (grown by 0.3 m, so that the furniture and walls
+bounding it count) adds its probabilities to that component. A component with >= 100 block
+views is read as the argmax kind, against the kind of its majority room.
 """
 
 import json
 import math
+import os
 import sys
 
 import numpy as np
@@ -29,11 +36,16 @@ from sparkd.models.bridge import LatentBridge
 from sparkd.models.checkpoint import asset_dir
 from sparkd.models.detector import TargetDetector
 from sparkd.models.egomap import EgoMap, EgoMapConfig
+from sparkd.models.evidence import DEPTH_MAX, block_depth, block_geometry
 from sparkd.models.planner import FlowPlanner
+from sparkd.models.room_net import RoomRecogniser
 from sparkd.models.vlm import VlmReasoner
 from sparkd.sim.episodes import make_episodes
 from sparkd.train.evaluate import run_vln
 
+POOL = os.environ.get("POOL") == "1"
+rec = RoomRecogniser.load() if POOL else None
+MIN_VIEWS, GROW = 100, 3  # block views per component; cells a component is grown by
 torch.set_num_threads(1)
 n, off, out = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
 close_m = float(sys.argv[4]) if len(sys.argv) > 4 else 1.6
@@ -90,20 +102,54 @@ class Seeker(_Seeker):  # type: ignore[misc, valid-type]
         self.passive = EgoMap(cfg)
         self.passive.reset(np.asarray(start_pose[:2]), np.asarray(start_pose[:2]))
         self.next_snap = EVERY_S
+        self.fov = fov_deg
+        self.points: list[np.ndarray] = []  # (B, 2 + K): world xy and probabilities per block
+
+    def _blocks(self, pose, rgb, depth) -> None:  # type: ignore[no-untyped-def]
+        assert rec is not None
+        probs = rec.probs(rgb, depth)  # (g, g, K)
+        g = probs.shape[0]
+        bd = block_depth(np.asarray(depth, np.float32), g)
+        u, _ = block_geometry(depth.shape[0], depth.shape[1], self.fov, g)
+        ok = bd < DEPTH_MAX - 0.05
+        cs, sn = math.cos(pose[2]), math.sin(pose[2])
+        x = pose[0] + cs * bd - sn * bd * u[None]
+        y = pose[1] + sn * bd + cs * bd * u[None]
+        self.points.append(np.concatenate([x[ok][:, None], y[ok][:, None], probs[ok]], 1))
 
     def step(self, pose, rgb, depth, t):  # type: ignore[no-untyped-def]
         done = super().step(pose, rgb, depth, t)
         if done:
             self.passive.update(depth, pose, t)
+            if POOL:
+                self._blocks(pose, rgb, depth)
             if t >= self.next_snap - 1e-6:
                 self.next_snap += EVERY_S
-                snaps.append(judge(self.passive, t))
+                snaps.append(judge(self.passive, t, self.points))
         return done
 
 
-def judge(m: EgoMap, t: float) -> dict:
+def judge(m: EgoMap, t: float, points: list) -> dict:
     rooms = worlds[-1].scene.rooms
     lab, tru = segment(m), truth(m, rooms)
+    read = []  # (pooled kind right, block views) per component with enough views
+    if POOL and points and lab.max() > 0:
+        grown = ndimage.grey_dilation(lab, size=(2 * GROW + 1, 2 * GROW + 1))
+        grown = np.where(lab > 0, lab, grown)
+        pts = np.concatenate(points)
+        r, c, ok = m._cells(pts[:, :2])
+        comp = np.zeros(len(pts), int)
+        comp[ok] = grown[r[ok], c[ok]]
+        labels = rec.cfg.labels
+        for k in [k for k in np.unique(lab) if k > 0]:
+            sel = comp == k
+            tr = tru[lab == k]
+            tr = tr[tr > 0]
+            if sel.sum() < MIN_VIEWS or not len(tr):
+                continue
+            kind = rooms[int(np.bincount(tr).argmax()) - 1].label
+            guess = labels[int(pts[sel, 2:].sum(0).argmax())]
+            read.append([int(guess == kind), int(sel.sum()), kind, guess])
     comps = [c for c in np.unique(lab) if c > 0]
     pure, cells, per_room = 0.0, 0, {}
     for c in comps:
@@ -122,6 +168,7 @@ def judge(m: EgoMap, t: float) -> dict:
         "t": round(t, 1), "components": len(comps), "purity": pure / cells if cells else math.nan,
         "rooms_seen": len(seen_rooms), "rooms_found": len(per_room),
         "components_per_room": float(np.mean(list(per_room.values()))) if per_room else math.nan,
+        "read": read,
     }  # fmt: skip
 
 
@@ -142,6 +189,8 @@ summary = {
     "purity_mean": float(np.nanmean([s["purity"] for s in allsnaps])),
     "purity_p10": float(np.nanpercentile([s["purity"] for s in allsnaps], 10)),
     "components_per_room_mean": float(np.nanmean([s["components_per_room"] for s in allsnaps])),
+    "pooled_reads": len([x for s in allsnaps for x in s["read"]]),
+    "pooled_read_right": float(np.mean([x[0] for s in allsnaps for x in s["read"]])) if any(s["read"] for s in allsnaps) else None,
     "rooms_found_over_seen": float(sum(s["rooms_found"] for s in allsnaps) / max(1, sum(s["rooms_seen"] for s in allsnaps))),
 }  # fmt: skip
 print(json.dumps(summary, indent=1))
