@@ -87,3 +87,8 @@ $py docs/recipes/2026-12-24g/room_extents.py 6 1960 $V/room_extents_1960_close16
 $py docs/recipes/2026-12-24g/room_extents.py 20 1966 $V/room_extents_1966_close24.json 2.4 > $V/room_extents_1966_close24.log &
 POOL=1 $py docs/recipes/2026-12-24g/room_extents.py 20 1966 $V/room_extents_1966_close16_pool.json 1.6 > $V/room_extents_1966_close16_pool.log &
 wait
+# read 18:47 UTC (20 episodes, 44 snapshots): cell-weighted purity 0.984 at 1.6 m (0.985 at
+# 2.4 m); components per room 1.02 (1.06); rooms found / seen 0.96 (0.91). Two snapshots merge
+# rooms (1984 0.75, 1985 0.60), both at 10 s. Pooled reading (POOL=1): 70 of 88 component reads
+# right (79.5 %); 63 of 73 (86.3 %) with >= 5000 block views. Wrong big ones: bedroom, storage
+# room, classroom and a merged kitchen read as office area; a reading corner as lounge.
