@@ -29,6 +29,20 @@ CELL_N, GOOD_P = 3.0, 0.6  # a cell reads as the named room: this many views, th
 REGION_M, REGION_N, VETO_P = 1.0, 20.0, 0.1  # an estimate's surroundings read as another room
 
 
+def block_points(
+    pose: np.ndarray, depth: np.ndarray, fov_deg: float, grid: int
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Where each of a frame's grid × grid blocks lies: world x, y (grid, grid) m of the surface
+    its median depth shows from pose (x, y, yaw), and whether it shows one within the depth
+    clip (grid, grid) bool."""
+    bd = block_depth(np.asarray(depth, np.float32), grid)  # (g, g) m
+    u, _ = block_geometry(depth.shape[0], depth.shape[1], fov_deg, grid)  # (g,) tan
+    cs, sn = math.cos(pose[2]), math.sin(pose[2])
+    x = pose[0] + cs * bd - sn * bd * u[None]
+    y = pose[1] + sn * bd + cs * bd * u[None]
+    return x, y, bd < DEPTH_MAX - 0.05
+
+
 class RoomEvidence:
     """The world grid of summed room-kind probabilities of one episode, for one named room."""
 
@@ -46,13 +60,7 @@ class RoomEvidence:
 
     def update(self, pose: np.ndarray, depth: np.ndarray, probs: np.ndarray) -> None:
         """Fold one frame in: pose (x, y, yaw), depth (h, w) m, probs (g, g, K) per block."""
-        g = probs.shape[0]
-        bd = block_depth(np.asarray(depth, np.float32), g)  # (g, g) m
-        u, _ = block_geometry(depth.shape[0], depth.shape[1], self.fov_deg, g)  # (g,) tan
-        ok = bd < DEPTH_MAX - 0.05
-        cs, sn = math.cos(pose[2]), math.sin(pose[2])
-        x = pose[0] + cs * bd - sn * bd * u[None]  # (g, g) world m
-        y = pose[1] + sn * bd + cs * bd * u[None]
+        x, y, ok = block_points(pose, depth, self.fov_deg, probs.shape[0])
         c = np.floor((x - self.origin[0]) / RES_M).astype(int)
         r = np.floor((y - self.origin[1]) / RES_M).astype(int)
         ok &= (r >= 0) & (r < self.n) & (c >= 0) & (c < self.n)
@@ -96,4 +104,4 @@ class RoomEvidence:
         return tot >= REGION_N and p < VETO_P
 
 
-__all__ = ["CELL_N", "GOOD_P", "REGION_M", "REGION_N", "VETO_P", "RoomEvidence"]
+__all__ = ["CELL_N", "GOOD_P", "REGION_M", "REGION_N", "VETO_P", "RoomEvidence", "block_points"]

@@ -36,8 +36,8 @@ from sparkd.models.bridge import LatentBridge
 from sparkd.models.checkpoint import asset_dir
 from sparkd.models.detector import TargetDetector
 from sparkd.models.egomap import EgoMap, EgoMapConfig
-from sparkd.models.evidence import DEPTH_MAX, block_depth, block_geometry
 from sparkd.models.planner import FlowPlanner
+from sparkd.models.room_evidence import block_points
 from sparkd.models.room_net import RoomRecogniser
 from sparkd.models.vlm import VlmReasoner
 from sparkd.sim.episodes import make_episodes
@@ -108,13 +108,7 @@ class Seeker(_Seeker):  # type: ignore[misc, valid-type]
     def _blocks(self, pose, rgb, depth) -> None:  # type: ignore[no-untyped-def]
         assert rec is not None
         probs = rec.probs(rgb, depth)  # (g, g, K)
-        g = probs.shape[0]
-        bd = block_depth(np.asarray(depth, np.float32), g)
-        u, _ = block_geometry(depth.shape[0], depth.shape[1], self.fov, g)
-        ok = bd < DEPTH_MAX - 0.05
-        cs, sn = math.cos(pose[2]), math.sin(pose[2])
-        x = pose[0] + cs * bd - sn * bd * u[None]
-        y = pose[1] + sn * bd + cs * bd * u[None]
+        x, y, ok = block_points(pose, depth, self.fov, probs.shape[0])  # as `RoomEvidence`
         self.points.append(np.concatenate([x[ok][:, None], y[ok][:, None], probs[ok]], 1))
 
     def step(self, pose, rgb, depth, t):  # type: ignore[no-untyped-def]
