@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Session of 2026-12-24 19:46 UTC. Commands in the order they ran; each declaration or rule was
+# written here, with the time `date` printed, before the run it governs.
+set -euo pipefail
+py=.venv/bin/python
+V=docs/results/f3_val/2026-12-24h
+mkdir -p $V
+
+# 19:47 UTC, DECLARED before any run of this session. The next VLN step named since 2026-12-22 is
+# the room extents' use: the robot's own map split into rooms (walls and their straight lines,
+# door gaps closed), the room recogniser's blocks pooled per room, and (1) a veto of target
+# estimates in a room read confidently as another kind, (2) a frontier cost for frontiers in
+# rooms read as another kind. It is built after this declaration, on used val seeds only
+# (1960..1985 and the recogniser's calibration scenes, whose diagnostics 2026-12-24g fixed its
+# premises), and made opt-in (`reasoner.seek_room_extents`, off).
+# Arm A = the shipped stack (VLN `stream`, seek front-end, fast planner), on FRESH val
+# 2280..2519 (240 episodes, never used). It starts now, before arm B exists, so that both arms
+# fit this session; its logs are not read (no line of them looked at) until arm B's are complete.
+# Arm B = ROOM_EXTENTS=1 through docs/recipes/2026-12-24h/vln_eval.py as committed when arm B
+# starts (that commit is named below when it runs), same 240 episodes.
+# Rule (as every one since 2026-12-23): met iff dSR >= 0, dCol <= 0, and one of the two paired
+# 95 % CIs excludes 0 in the better direction. Met: the option becomes the default and ONE test
+# shot of arm B on VLN test 200000..200199, paired with the shipped test logs (2026-12-23b/c
+# test_vln_seek_fast_{0,50,100,150}.log, 30.0 %). Not met: it stays opt-in, no test shot.
+# Arm A also serves later as the fresh-val baseline for any other option's confirmation.
+for off in 2280 2400; do
+  PLANNER=fast $py docs/recipes/2026-12-24g/vln_eval.py seek 120 $off $V/val_${off}_shipped.json val > $V/val_${off}_shipped.log &
+done
+wait
