@@ -71,10 +71,13 @@ def seek_benchmark(min_steps: int = 300) -> dict[str, dict[str, float]]:
     (a step every 0.1 s), for instructions that name the target's colour (one query) and bare
     names (every colour in one batch); `Seeker.answer`; the size check's `measure` on the
     frames in which the detector sees the target; and the opt-in room recogniser's cost per frame
-    (`RoomRecogniser.probs` + `RoomEvidence.update`, `reasoner.seek_room_net`)."""
+    (`RoomRecogniser.probs` + `RoomEvidence.update`, `reasoner.seek_room_net`; `+
+    RoomExtents.update`, its own map and a split every second included,
+    `reasoner.seek_room_extents`)."""
     from sparkd.models.detector import TargetDetector
     from sparkd.models.extent import measure
     from sparkd.models.room_evidence import RoomEvidence
+    from sparkd.models.room_extents import RoomExtents
     from sparkd.models.room_net import RoomRecogniser
     from sparkd.models.seeker import Seeker
     from sparkd.sim.controllers import make_controller
@@ -85,6 +88,7 @@ def seek_benchmark(min_steps: int = 300) -> dict[str, dict[str, float]]:
     det = TargetDetector.load()
     rec = RoomRecogniser.load()
     rooms_t: list[float] = []
+    extents_t: list[float] = []
     ts: dict[str, list[float]] = {"colour": [], "bare": []}
     answers: list[float] = []
     sizes: list[float] = []
@@ -96,6 +100,7 @@ def seek_benchmark(min_steps: int = 300) -> dict[str, dict[str, float]]:
         ctrl = make_controller("pathfollower", world)
         seeker = Seeker(spec.instruction, det, world.pose, float(world.settings.sim.fov_deg))
         rooms = RoomEvidence(world.pose[:2], float(world.settings.sim.fov_deg), 12, 0)
+        extents = RoomExtents(world.pose[:2], float(world.settings.sim.fov_deg), 12, 0)
         traj = None
         for tick in range(400):
             if world.done:
@@ -117,6 +122,10 @@ def seek_benchmark(min_steps: int = 300) -> dict[str, dict[str, float]]:
                 t0 = time.perf_counter()
                 rooms.update(np.asarray(world.pose), obs.depth, rec.probs(obs.rgb, obs.depth))
                 rooms_t.append(time.perf_counter() - t0)
+                t0 = time.perf_counter()
+                probs = rec.probs(obs.rgb, obs.depth)
+                extents.update(np.asarray(world.pose), obs.depth, probs, world.time)
+                extents_t.append(time.perf_counter() - t0)
                 traj = ctrl.plan(world)
             world.step(traj)
         if all(len(v) >= min_steps for v in ts.values()):
@@ -125,6 +134,7 @@ def seek_benchmark(min_steps: int = 300) -> dict[str, dict[str, float]]:
     named = {f"seek front-end step ({k})": v for k, v in ts.items()}
     named |= {"seek front-end answer": answers, "seek size check: measure one frame": sizes}
     named |= {"seek room recogniser: probs + evidence, one frame": rooms_t}
+    named |= {"seek room extents: probs + map + split, one frame": extents_t}
     for name, v in named.items():
         a = np.asarray(v) * 1e3
         out[name] = {

@@ -213,7 +213,13 @@ class ReasonerSettings(Section):
     # seek: the room recogniser (`sparkd.models.room_net`) steers the search toward the room the
     # instruction names and refuses estimates it reads as another room (the seeker's `room_net`)
     seek_room_net: bool = False
-    room_net_checkpoint: Path | None = None  # seek_room_net: None = the shipped room recogniser
+    room_net_checkpoint: Path | None = (
+        None  # seek_room_net, _extents: None = the shipped recogniser
+    )
+    # seek: the own map split into rooms, each read whole by that recogniser; estimates in a room
+    # read as another kind than the named one are refused and its frontiers cost more (the
+    # seeker's `room_extents`, `sparkd.models.room_extents`)
+    seek_room_extents: bool = False
     # seek: the route to a target estimate starts on a copy of the explorer's map, everything seen
     # so far, instead of an empty map (the seeker's `route_memory`)
     seek_route_memory: bool = False

@@ -47,6 +47,11 @@ frontier search prefers wide frontiers and keeps its pick unless another is much
 (`Explorer(gain=, hold_m=)`). Off by default: −2.2 [−6.6, +2.2] SR over 320 paired val
 episodes, 22 up, 29 down (docs/models.md, session of 2026-12-24 14:13 UTC).
 
+Opt-in `room_extents` (`reasoner.seek_room_extents`): for an instruction that names a room, the
+robot's own map is split into rooms and the room recogniser's blocks are pooled per room
+(`sparkd.models.room_extents`; only for the kinds it reads whole, `READ_KINDS`); an estimate in a room read whole as another kind is refuted
+(counted in `extent_vetoes`), and a frontier in such a room costs `FRONTIER_M` more.
+
 Nothing privileged: the instruction's text, the robot's own RGB-D and pose. Constants as fixed
 before the first run of the 2026-12-21b/c recipes (`evidence_seek.py`, `seek_stream.py`); the
 size check's in `sparkd.models.extent`, chosen on val views (docs/models.md, 2026-12-22).
@@ -57,6 +62,7 @@ from __future__ import annotations
 import copy
 import functools
 import math
+from collections.abc import Callable
 
 import numpy as np
 
@@ -67,6 +73,7 @@ from sparkd.models.explorer import Explorer
 from sparkd.models.extent import Extent, SizePrior, measure
 from sparkd.models.reasoning import ReasoningLabels
 from sparkd.models.room_evidence import RoomEvidence
+from sparkd.models.room_extents import READ_KINDS, RoomExtents
 from sparkd.models.room_net import RoomRecogniser
 from sparkd.models.rooms import RoomPrior
 from sparkd.sim.instructions import stated_direction, target_phrase, target_room
@@ -120,6 +127,7 @@ class Seeker:
         wall_lines: bool = False,
         explore_gain: float = 0.0,
         explore_hold_m: float = 0.0,
+        room_extents: RoomRecogniser | None = None,
     ) -> None:
         """`direction_filter`: no target where the instruction's stated direction says it is
         not; `room_check`: refuse an estimate beside an object the named room cannot hold
@@ -138,7 +146,10 @@ class Seeker:
         that copy) predicts unseen stretches of seen straight walls (`Explorer(wall_lines=)`);
         `explore_gain`: the frontier search's bonus, metres per metre of a frontier's length;
         `explore_hold_m`: how much cheaper another frontier must be to replace the current one
-        at a re-pick (`Explorer(gain=, hold_m=)`)."""
+        at a re-pick (`Explorer(gain=, hold_m=)`); `room_extents`: split the own map into rooms
+        read whole by this recogniser, refuse estimates in a room read as another kind than the
+        named one and make its frontiers dearer (`RoomExtents`; no room named, or one not in
+        `READ_KINDS`: no effect)."""
         if turn_clamp_deg is not None and not 0.0 < turn_clamp_deg <= 180.0:
             raise ValueError(f"turn_clamp_deg must be in (0, 180], got {turn_clamp_deg}")
         phrase = target_phrase(instruction)
@@ -155,11 +166,17 @@ class Seeker:
         if room_net is not None and self.room in room_net.cfg.labels:
             kinds = len(room_net.cfg.labels)
             self.rooms = RoomEvidence(pose[:2], fov_deg, kinds, room_net.label_index(self.room))
+        self.extent_net = room_extents
+        self.extents: RoomExtents | None = None  # the own map's rooms, read whole
+        if room_extents is not None and self.room in READ_KINDS:
+            kinds = len(room_extents.cfg.labels)
+            named = room_extents.label_index(self.room)
+            self.extents = RoomExtents(pose[:2], fov_deg, kinds, named)
         self.explorer = Explorer(
             fov_deg,
             explore_turn_weight_m,
             explore_away_weight,
-            frontier_cost=self.rooms.distance_to_named if self.rooms is not None else None,
+            frontier_cost=self._frontier_cost(),
             wall_lines=wall_lines,
             gain=explore_gain,
             hold_m=explore_hold_m,
@@ -182,6 +199,7 @@ class Seeker:
         self.last_context = -math.inf
         self.room_vetoes = 0
         self.room_net_vetoes = 0  # of those, by the room recogniser's readings
+        self.extent_vetoes = 0  # of those, by a room of the own map read whole
         self.sizes = (size_prior or shipped_size_prior()) if size_check else None
         self.measured: list[tuple[np.ndarray, Extent]] = []  # (world xy, extent) of the target
         self.size_vetoes = 0
@@ -207,8 +225,14 @@ class Seeker:
         self.last_step, self.steps = t, self.steps + 1
         pose = self.pose = np.asarray(pose, np.float64)
         depth = np.asarray(depth, np.float32)
+        probs = None
         if self.rooms is not None and self.room_net is not None:
-            self.rooms.update(pose, depth, self.room_net.probs(rgb, depth))
+            probs = self.room_net.probs(rgb, depth)
+            self.rooms.update(pose, depth, probs)
+        if self.extents is not None and self.extent_net is not None:
+            if probs is None or self.extent_net is not self.room_net:
+                probs = self.extent_net.probs(rgb, depth)
+            self.extents.update(pose, depth, probs, t)
         self.explorer.map.update(depth, pose, t)
         det = self.det.detect(rgb, depth, self.query)
         self.seen = (det.visible, det.blocks)
@@ -223,6 +247,16 @@ class Seeker:
             self.context_ev.update(pose, depth, other.visible, other.blocks)
         self._decide(pose, depth, t)
         return True
+
+    def _frontier_cost(self) -> Callable[[np.ndarray], float] | None:
+        """The frontier search's hook: the room evidence's cost, the room extents', or both
+        summed."""
+        rooms, extents = self.rooms, self.extents
+        if rooms is None or extents is None:
+            return (rooms.distance_to_named if rooms is not None else None) or (
+                extents.frontier_cost if extents is not None else None
+            )
+        return lambda xy: rooms.distance_to_named(xy) + extents.frontier_cost(xy)
 
     def _measure(self, pose: np.ndarray, depth: np.ndarray, blocks: np.ndarray) -> None:
         e = measure(depth, blocks, self.fov_deg)
@@ -242,10 +276,13 @@ class Seeker:
 
     def other_room(self, xy: np.ndarray) -> bool:
         """Do the room recogniser's readings around `xy` say another room than the named one,
-        or does an object the named room cannot hold stand within CONTEXT_M of `xy` (not
+        does the own map's room holding `xy` read whole as another kind, or does an object the named room cannot hold stand within CONTEXT_M of `xy` (not
         within OWN_M: the estimate's own surface)?"""
         if self.rooms is not None and self.rooms.refutes(xy):
             self.room_net_vetoes += 1
+            return True
+        if self.extents is not None and self.extents.other_kind(xy):
+            self.extent_vetoes += 1
             return True
         if not self.context:
             return False

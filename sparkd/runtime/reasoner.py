@@ -111,18 +111,29 @@ class Reasoner:
             self.frontier_gain = float(rcfg.get("seek_frontier_gain", 0.0))
             self.frontier_hold_m = float(rcfg.get("seek_frontier_hold_m", 0.0))
             self.room_net: Any = None
-            if rcfg.get("seek_room_net", False):
+            self.room_extents: Any = None  # the same recogniser, for the own map's rooms
+            use_net = bool(rcfg.get("seek_room_net", False))
+            use_extents = bool(rcfg.get("seek_room_extents", False))
+            if use_net or use_extents:
                 from sparkd.models.room_net import RoomRecogniser
 
                 path = rcfg.get("room_net_checkpoint")
-                self.room_net = RoomRecogniser.load(str(path) if path is not None else None)
+                rec = RoomRecogniser.load(str(path) if path is not None else None)
+                self.room_net = rec if use_net else None
+                self.room_extents = rec if use_extents else None
             xattn_path = xattn_path or str(asset_dir("bridge_label"))
             meanpool_path = meanpool_path or str(asset_dir("bridge_meanpool_label"))
         self.seeker: Any = None  # the episode's Seeker (front_end seek)
         self._seeker_episode = ""
         self.seek_no_target = 0  # episodes whose instruction names no target the seeker knows
         # of the seekers of past episodes
-        self._seek_past = {"refuted": 0, "room_vetoes": 0, "room_net_vetoes": 0, "size_vetoes": 0}
+        self._seek_past = {
+            "refuted": 0,
+            "room_vetoes": 0,
+            "room_net_vetoes": 0,
+            "extent_vetoes": 0,
+            "size_vetoes": 0,
+        }
         self.say_refused = 0  # front-end answers with a word outside the VLM's vocabulary
         self._bridge_paths = {
             "xattn": xattn_path,
@@ -218,6 +229,7 @@ class Reasoner:
                     size_check=self.size_check,
                     turn_clamp_deg=self.turn_clamp_deg,
                     room_net=self.room_net,
+                    room_extents=self.room_extents,
                     route_memory=self.route_memory,
                     wall_lines=self.wall_lines,
                     explore_gain=self.frontier_gain,
@@ -233,8 +245,9 @@ class Reasoner:
     def seek_count(self, what: str) -> int:
         """Estimates the seekers refused over all episodes: `refuted` (not sure on arrival),
         `room_vetoes` (beside an object the named room cannot hold, or, of those,
-        `room_net_vetoes`: where the room recogniser reads another room) or `size_vetoes` (sure, but
-        of another size than the target's name)."""
+        `room_net_vetoes`: where the room recogniser reads another room, and `extent_vetoes`: in a
+        room of the own map read whole as another kind) or `size_vetoes` (sure, but of another
+        size than the target's name)."""
         now = getattr(self.seeker, what) if self.seeker is not None else 0
         return self._seek_past[what] + int(now)
 
@@ -443,6 +456,7 @@ def main(comp: Component) -> None:
         "seek_refuted": float(r.seek_count("refuted")),
         "seek_room_vetoes": float(r.seek_count("room_vetoes")),
         "seek_room_net_vetoes": float(r.seek_count("room_net_vetoes")),
+        "seek_extent_vetoes": float(r.seek_count("extent_vetoes")),
         "seek_size_vetoes": float(r.seek_count("size_vetoes")),
         "say_refused": float(r.say_refused),
     }

@@ -219,6 +219,7 @@ def test_the_walker_memory_through_components(tmp_path: Path) -> None:
     ("options", "tags"),
     [
         (("SEEK_ROOM_NET",), "seek_room_net"),
+        (("SEEK_ROOM_EXTENTS",), "seek_room_extents"),
         (("SEEK_ROUTE_MEMORY", "SEEK_WALL_LINES"), "seek_route_memory,seek_wall_lines"),
         (
             ("SEEK_FRONTIER_GAIN=0.5", "SEEK_FRONTIER_HOLD_M=2"),
@@ -230,7 +231,8 @@ def test_the_seekers_options_through_components(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, options: tuple[str, ...], tags: str
 ) -> None:
     """The seeker's opt-in options reach the reasoner process: `reasoner.seek_room_net` (it loads
-    the shipped room recogniser), `reasoner.seek_route_memory` with `reasoner.seek_wall_lines`,
+    the shipped room recogniser), `reasoner.seek_room_extents` (the same recogniser, read per room
+    of the own map), `reasoner.seek_route_memory` with `reasoner.seek_wall_lines`,
     `reasoner.seek_frontier_gain` with `reasoner.seek_frontier_hold_m`.
     Test episode 200000 names the lobby; with each the seeker still reaches the red couch and
     stops, and the rows name the options."""

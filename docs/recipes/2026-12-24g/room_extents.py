@@ -38,6 +38,7 @@ from sparkd.models.detector import TargetDetector
 from sparkd.models.egomap import EgoMap, EgoMapConfig
 from sparkd.models.planner import FlowPlanner
 from sparkd.models.room_evidence import block_points
+from sparkd.models.room_extents import segment  # moved there (2026-12-24h), unchanged
 from sparkd.models.room_net import RoomRecogniser
 from sparkd.models.vlm import VlmReasoner
 from sparkd.sim.episodes import make_episodes
@@ -50,21 +51,6 @@ torch.set_num_threads(1)
 n, off, out = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
 close_m = float(sys.argv[4]) if len(sys.argv) > 4 else 1.6
 EVERY_S, MIN_CELLS = 10.0, 100  # 0.1 m cells: 1 m^2
-
-
-def segment(m: EgoMap) -> np.ndarray:
-    """(H, W) int: room component per seen-free cell (0: none)."""
-    walls = (m._tall > m.cfg.occupied) | m.wall_lines
-    k = max(2, round(close_m / m.cfg.resolution))
-    closed = walls.copy()
-    for shape in ((1, k), (k, 1)):
-        closed |= ndimage.binary_closing(walls, structure=np.ones(shape, bool))
-    space = m.known & ~m.occupancy & ~closed
-    lab, cnt = ndimage.label(space)
-    sizes = ndimage.sum(space, lab, np.arange(1, cnt + 1))
-    small = np.isin(lab, np.nonzero(sizes < MIN_CELLS)[0] + 1)
-    lab[small] = 0
-    return lab
 
 
 def truth(m: EgoMap, rooms: list) -> np.ndarray:
@@ -125,7 +111,7 @@ class Seeker(_Seeker):  # type: ignore[misc, valid-type]
 
 def judge(m: EgoMap, t: float, points: list) -> dict:
     rooms = worlds[-1].scene.rooms
-    lab, tru = segment(m), truth(m, rooms)
+    lab, tru = segment(m, close_m), truth(m, rooms)
     read = []  # (pooled kind right, block views) per component with enough views
     if POOL and points and lab.max() > 0:
         grown = ndimage.grey_dilation(lab, size=(2 * GROW + 1, 2 * GROW + 1))
