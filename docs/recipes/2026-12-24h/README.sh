@@ -27,3 +27,24 @@ for off in 2280 2400; do
   PLANNER=fast $py docs/recipes/2026-12-24g/vln_eval.py seek 120 $off $V/val_${off}_shipped.json val > $V/val_${off}_shipped.log &
 done
 wait
+# (The first start of arm A, at 19:47 UTC, failed at once: this checkout had no .venv. `make venv`
+# ran, and arm A started again at 19:49 UTC, unchanged; the two empty error logs were removed.)
+
+# Built after the declaration (commit ea744b2): `sparkd.models.room_extents`, `Seeker(room_extents=)`,
+# `reasoner.seek_room_extents` (off). Looked at before arm B, on USED val seeds only:
+# * smoke, ROOM_EXTENTS=1 on val 1960..1962 (vln_eval.py, below): 1962 refused its target twice;
+# * what the veto refuses (privileged judge, val 1960..1985, the first version without READ_KINDS):
+#   48 vetoes in 8 of 26 episodes, 13 within 3 m of the target, most of those where the named kind
+#   is one the pooled recogniser reads badly (the reading corner, 1962; the dining area, 1982).
+#   So the use is limited to the named kinds the recogniser's pooled reading got right in >= 75 %
+#   of >= 10 calibration rooms (room_pool_9600.json of 2026-12-24g, used val 9600..):
+#   `READ_KINDS` = bedroom, hallway, kitchen, lobby, lounge, office area. Nothing else was tuned.
+$py docs/recipes/2026-12-24h/veto_check.py 26 1960 /tmp/rx/veto_1960.json > /tmp/rx/veto_1960.log
+#   (log: docs/results/f3_val/2026-12-24h/veto_check_1960.log)
+
+# 20:07 UTC, arm B of the 19:47 rule starts, code at ea744b2 (READ_KINDS in); arm A still running
+# and unread. Same 240 fresh val episodes.
+for off in 2280 2400; do
+  ROOM_EXTENTS=1 PLANNER=fast $py docs/recipes/2026-12-24h/vln_eval.py seek 120 $off $V/val_${off}_extents.json val > $V/val_${off}_extents.log &
+done
+wait
