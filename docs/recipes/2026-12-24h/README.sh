@@ -48,3 +48,18 @@ for off in 2280 2400; do
   ROOM_EXTENTS=1 PLANNER=fast $py docs/recipes/2026-12-24h/vln_eval.py seek 120 $off $V/val_${off}_extents.json val > $V/val_${off}_extents.log &
 done
 wait
+$py docs/recipes/2026-12-22/paired_logs.py <(cat $V/val_{2280,2400}_shipped.log) <(cat $V/val_{2280,2400}_extents.log)
+# 21:13 UTC read (240 paired, fresh val 2280..2519): shipped SR 32.9, Col 15.4 (ends stop/timeout/
+# contact 115/88/37); room extents SR 40.0, Col 14.6 (111/94/35). dSR +7.1 [+2.5, +11.7], dCol
+# -0.8 [-4.2, +2.1]; 24 up, 7 down. dSR >= 0, dCol <= 0 and the SR CI excludes 0: MET.
+# So `reasoner.seek_room_extents` becomes the default, and the ONE test shot runs now.
+
+# 21:14 UTC, the test shot declared by the 19:47 rule: arm B on VLN test 200000..200199, paired with
+# the shipped test logs (2026-12-23b/c test_vln_seek_fast_{0,50,100,150}.log, 30.0 %). Reported as
+# it comes out; nothing is changed on it.
+T=docs/results/f3_test/2026-12-24h
+mkdir -p $T
+for off in 0 50 100 150; do
+  ROOM_EXTENTS=1 PLANNER=fast $py docs/recipes/2026-12-24h/vln_eval.py seek 50 $off $T/test_vln_extents_${off}.json test > $T/test_vln_extents_${off}.log &
+done
+wait
