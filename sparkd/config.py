@@ -218,8 +218,9 @@ class ReasonerSettings(Section):
     )
     # seek: the own map split into rooms, each read whole by that recogniser; estimates in a room
     # read as another kind than the named one are refused and its frontiers cost more (the
-    # seeker's `room_extents`, `sparkd.models.room_extents`)
-    seek_room_extents: bool = False
+    # seeker's `room_extents`, `sparkd.models.room_extents`; the default since 2026-12-24: +7.1
+    # [+2.5, +11.7] SR over 240 paired fresh val episodes, docs/models.md)
+    seek_room_extents: bool = True
     # seek: the route to a target estimate starts on a copy of the explorer's map, everything seen
     # so far, instead of an empty map (the seeker's `route_memory`)
     seek_route_memory: bool = False

@@ -47,9 +47,12 @@ frontier search prefers wide frontiers and keeps its pick unless another is much
 (`Explorer(gain=, hold_m=)`). Off by default: −2.2 [−6.6, +2.2] SR over 320 paired val
 episodes, 22 up, 29 down (docs/models.md, session of 2026-12-24 14:13 UTC).
 
-Opt-in `room_extents` (`reasoner.seek_room_extents`): for an instruction that names a room, the
-robot's own map is split into rooms and the room recogniser's blocks are pooled per room
-(`sparkd.models.room_extents`; only for the kinds it reads whole, `READ_KINDS`); an estimate in a room read whole as another kind is refuted
+`room_extents` (`reasoner.seek_room_extents`, on by default in the daemon since 2026-12-24
+21:13 UTC: +7.1 [+2.5, +11.7] SR over 240 paired fresh val episodes, 24 up, 7 down, contacts
+−0.8 [−4.2, +2.1]; `Seeker(room_extents=None)` and `run_vln` in process leave it off unless given
+a recogniser): for an instruction that names a room, the robot's own map is split into rooms
+and the room recogniser's blocks are pooled per room (`sparkd.models.room_extents`; only for the
+kinds it reads whole, `READ_KINDS`); an estimate in a room read whole as another kind is refuted
 (counted in `extent_vetoes`), and a frontier in such a room costs `FRONTIER_M` more.
 
 Nothing privileged: the instruction's text, the robot's own RGB-D and pose. Constants as fixed
