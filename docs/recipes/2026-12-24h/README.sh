@@ -63,3 +63,25 @@ for off in 0 50 100 150; do
   ROOM_EXTENTS=1 PLANNER=fast $py docs/recipes/2026-12-24h/vln_eval.py seek 50 $off $T/test_vln_extents_${off}.json test > $T/test_vln_extents_${off}.log &
 done
 wait
+$py docs/recipes/2026-12-22/paired_logs.py \
+  <(cat docs/results/f3_test/2026-12-23b/test_vln_seek_fast_{0,50}.log docs/results/f3_test/2026-12-23c/test_vln_seek_fast_{100,150}.log) \
+  <(cat $T/test_vln_extents_{0,50,100,150}.log)
+# 21:51 UTC read (200 paired with the 2026-12-23 shipped test logs): shipped SR 30.0, Col 14.0
+# (110/62/28); room extents SR 29.0, Col 16.5 (88/79/33). dSR -1.0 [-5.5, +3.5], dCol +2.5
+# [-1.0, +6.5]; 9 up, 11 down.
+# BUT that pairing is not clean: of the 113 test episodes whose instruction names no room in
+# READ_KINDS (where arm B runs the shipped code path unchanged; on val all 131 such lines were
+# identical to arm A's), 48 differ from the 2026-12-23 logs. The code changed in between on the
+# slot path, so those logs are not today's shipped stack.
+
+# 21:52 UTC, DECLARED before it runs: a MEASUREMENT with no choice attached (the choice was made
+# on val, above, and stands whatever this says). Today's shipped stack (arm A's command) on the 87
+# test episodes of 200000..200199 where arm B used the extents (the other 113 are arm B's lines by
+# construction, as on val), so that the test shot is paired against today's code. Both pairings
+# are reported.
+for k in 0 1 2 3; do
+  ( for e in $(cat /tmp/rx/test_used_$k.txt); do   # the 87 indices, dealt to 4 processes
+      PLANNER=fast $py docs/recipes/2026-12-24g/vln_eval.py seek 1 $e /tmp/rx/t_$e.json test
+    done > $T/test_vln_shipped_now_$k.log ) &
+done
+wait
