@@ -85,3 +85,12 @@ for k in 0 1 2 3; do
     done > $T/test_vln_shipped_now_$k.log ) &
 done
 wait
+$py docs/recipes/2026-12-24h/test_pair.py
+# 22:06 UTC read. Against today's shipped stack (200 paired: the 87 reruns, arm B's own lines on
+# the other 113): shipped SR 28.5 [22.5, 34.5], Col 13.5 (106/67/27); room extents SR 29.0 [23.0,
+# 35.5], Col 16.5 (88/79/33). dSR +0.5 [-3.0, +4.5], dCol +3.0 [-0.5, +6.5]; 8 up, 7 down.
+# The val gain (+7.1) does not show on test. Nothing is changed on it: the default was chosen on
+# val by the declared rule and stays; a confirmation on fresh val is what could overturn it.
+
+# 22:05 UTC, idle host: the cost per frame (the recogniser + its own map + a split every second).
+$py benchmarks/models.py --only seek --json runs/perf/seek_2026-12-24h.json
