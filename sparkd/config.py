@@ -213,9 +213,8 @@ class ReasonerSettings(Section):
     # seek: the room recogniser (`sparkd.models.room_net`) steers the search toward the room the
     # instruction names and refuses estimates it reads as another room (the seeker's `room_net`)
     seek_room_net: bool = False
-    room_net_checkpoint: Path | None = (
-        None  # seek_room_net, _extents: None = the shipped recogniser
-    )
+    # seek_room_net and seek_room_extents: None = the shipped room recogniser
+    room_net_checkpoint: Path | None = None
     # seek: the own map split into rooms, each read whole by that recogniser; estimates in a room
     # read as another kind than the named one are refused and its frontiers cost more (the
     # seeker's `room_extents`, `sparkd.models.room_extents`; the default since 2026-12-24: +7.1
