@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Session of 2026-12-24 23:39 UTC. Commands in the order they ran; each declaration or rule was
+# written here, with the time `date` printed, before the run it governs.
+set -euo pipefail
+py=.venv/bin/python
+V=docs/results/f3_val/2026-12-24i
+mkdir -p $V
+
+# Checked first, on USED val seeds (the 2026-12-24h block): acting_episodes.py lists the same 109
+# of val 2280..2519 as 2026-12-24h found by running, and vln_list.py over [2287, 2292] prints
+# lines identical to the 2026-12-24h logs in both arms (shipped and ROOM_EXTENTS=1).
+$py docs/recipes/2026-12-24i/acting_episodes.py val 2280 2520 /tmp/rx/act_2280.txt   # 109 of 240
+printf "2287\n2292\n" > /tmp/rx/smoke.txt
+EPISODES=/tmp/rx/smoke.txt PLANNER=fast $py docs/recipes/2026-12-24i/vln_list.py seek /tmp/rx/smoke_a.json val
+EPISODES=/tmp/rx/smoke.txt ROOM_EXTENTS=1 PLANNER=fast $py docs/recipes/2026-12-24i/vln_list.py seek /tmp/rx/smoke_b.json val
+
+# 23:44 UTC, DECLARED before any run on these seeds. A CONFIRMATION of the room extents
+# (`reasoner.seek_room_extents`, the daemon's default since 1f01420 on the 2026-12-24h val rule,
+# +7.1 [+2.5, +11.7] SR over val 2280..2519; its one test shot showed +0.5 [-3.0, +4.5]).
+# Block: FRESH val 2520..2999 (480 episodes, never used). Only the 215 of them whose instruction
+# names a room in READ_KINDS are run (acting_episodes.py); on the other 265 both arms run the
+# same code path, so their lines are equal by construction (131 of 131 were on 2026-12-24h) and
+# they count as zero differences.
+# Arm A = the shipped in-process stack without the extents (2026-12-24h arm A's command), arm B =
+# ROOM_EXTENTS=1; both through vln_list.py at the commit that holds this declaration; the 215
+# episodes dealt alternately to two processes per arm, all four started together.
+# Rule (as every one since 2026-12-23): a block meets it iff dSR >= 0, dCol <= 0 and one of the
+# two paired 95 % CIs excludes 0 in the better direction. The confirmation is MET iff this block
+# (480 episodes, the 265 as zeros) meets it AND the pool of both blocks (2280..2519 and
+# 2520..2999, 720 episodes) meets it. Met: the extents stay the default. Not met: the default
+# goes back to off (`reasoner.seek_room_extents: false`), opt-in as before 1f01420. No test run
+# follows either way (the one test shot was taken). Figures are also given over the acting
+# episodes alone; nothing is read from either arm until both are complete.
+$py docs/recipes/2026-12-24i/acting_episodes.py val 2520 3000 /tmp/rx/act_2520.txt   # 215 of 480
+awk 'NR % 2 == 1' /tmp/rx/act_2520.txt > $V/episodes_0.txt
+awk 'NR % 2 == 0' /tmp/rx/act_2520.txt > $V/episodes_1.txt
+for k in 0 1; do
+  EPISODES=$V/episodes_$k.txt PLANNER=fast $py docs/recipes/2026-12-24i/vln_list.py seek $V/val_shipped_$k.json val > $V/val_shipped_$k.log &
+  EPISODES=$V/episodes_$k.txt ROOM_EXTENTS=1 PLANNER=fast $py docs/recipes/2026-12-24i/vln_list.py seek $V/val_extents_$k.json val > $V/val_extents_$k.log &
+done
+wait
