@@ -9,7 +9,7 @@ mkdir -p $V
 # Checked first, on USED val seeds (the 2026-12-24h block): acting_episodes.py lists the same 109
 # of val 2280..2519 as 2026-12-24h found by running, and vln_list.py over [2287, 2292] prints
 # lines identical to the 2026-12-24h logs in both arms (shipped and ROOM_EXTENTS=1).
-$py docs/recipes/2026-12-24i/acting_episodes.py val 2280 2520 /tmp/rx/act_2280.txt   # 109 of 240
+$py docs/recipes/2026-12-24i/acting_episodes.py val 2280 2520 $V/acting_2280.txt   # 109 of 240
 printf "2287\n2292\n" > /tmp/rx/smoke.txt
 EPISODES=/tmp/rx/smoke.txt PLANNER=fast $py docs/recipes/2026-12-24i/vln_list.py seek /tmp/rx/smoke_a.json val
 EPISODES=/tmp/rx/smoke.txt ROOM_EXTENTS=1 PLANNER=fast $py docs/recipes/2026-12-24i/vln_list.py seek /tmp/rx/smoke_b.json val
@@ -39,3 +39,13 @@ for k in 0 1; do
   EPISODES=$V/episodes_$k.txt ROOM_EXTENTS=1 PLANNER=fast $py docs/recipes/2026-12-24i/vln_list.py seek $V/val_extents_$k.json val > $V/val_extents_$k.log &
 done
 wait
+$py docs/recipes/2026-12-24i/confirm_pair.py
+# 00:42 UTC read (both arms complete, 215 acting episodes each; no line read before):
+#   block 2520..2999 (480 paired, 265 zeros): dSR +1.7 [-0.6, +4.2], dCol +1.0 [-0.8, +3.1];
+#     22 up, 14 down. Rule NOT met (dCol > 0, and neither CI excludes 0 the better way).
+#   acting episodes alone (215): shipped SR 27.0 [21.4, 33.0], Col 17.2, ends stop/timeout/contact
+#     111/67/37; extents SR 30.7 [24.7, 37.2], Col 19.5, 82/91/42.
+#   the 2026-12-24h block (240, recomputed here): dSR +7.1 [+2.5, +11.7], dCol -0.8 [-3.8, +2.1].
+#   pool 2280..2999 (720): dSR +3.5 [+1.4, +5.7], dCol +0.4 [-1.2, +2.1]; 46 up, 21 down. Rule NOT
+#     met (dCol > 0). Acting alone (324): shipped 27.2 %, extents 34.9 %.
+# CONFIRMATION NOT MET. As declared, `reasoner.seek_room_extents` goes back to false (opt-in).
