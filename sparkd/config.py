@@ -217,9 +217,10 @@ class ReasonerSettings(Section):
     room_net_checkpoint: Path | None = None
     # seek: the own map split into rooms, each read whole by that recogniser; estimates in a room
     # read as another kind than the named one are refused and its frontiers cost more (the
-    # seeker's `room_extents`, `sparkd.models.room_extents`; the default since 2026-12-24: +7.1
-    # [+2.5, +11.7] SR over 240 paired fresh val episodes, docs/models.md)
-    seek_room_extents: bool = True
+    # seeker's `room_extents`, `sparkd.models.room_extents`; the default from 2026-12-24 21:13 to
+    # 2026-12-25 00:42 UTC: its confirmation on fresh val failed, +1.7 [-0.6, +4.2] SR and +1.0
+    # [-0.8, +3.1] contacts over 480 paired, docs/models.md)
+    seek_room_extents: bool = False
     # seek: the route to a target estimate starts on a copy of the explorer's map, everything seen
     # so far, instead of an empty map (the seeker's `route_memory`)
     seek_route_memory: bool = False

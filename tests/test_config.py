@@ -179,9 +179,9 @@ def test_the_seek_front_end_is_a_reasoner_option() -> None:
     room = resolve_config(overrides={"reasoner.seek_room_net": True})
     assert room.reasoner.seek_room_net and room.reasoner.room_net_checkpoint is None
     assert not resolve_config().reasoner.seek_room_net  # opt-in
-    assert resolve_config().reasoner.seek_room_extents  # the default since 2026-12-24
-    off = resolve_config(overrides={"reasoner.seek_room_extents": False})
-    assert not off.reasoner.seek_room_extents
+    assert not resolve_config().reasoner.seek_room_extents  # opt-in again since 2026-12-25
+    on = resolve_config(overrides={"reasoner.seek_room_extents": True})
+    assert on.reasoner.seek_room_extents
     for key in ("seek_route_memory", "seek_wall_lines"):
         assert not getattr(resolve_config().reasoner, key)  # opt-in
         assert getattr(resolve_config(overrides={f"reasoner.{key}": True}).reasoner, key)
