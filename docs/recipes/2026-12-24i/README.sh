@@ -49,3 +49,30 @@ $py docs/recipes/2026-12-24i/confirm_pair.py
 #   pool 2280..2999 (720): dSR +3.5 [+1.4, +5.7], dCol +0.4 [-1.2, +2.1]; 46 up, 21 down. Rule NOT
 #     met (dCol > 0). Acting alone (324): shipped 27.2 %, extents 34.9 %.
 # CONFIRMATION NOT MET. As declared, `reasoner.seek_room_extents` goes back to false (opt-in).
+
+# 00:45 UTC, a privileged judge on the episodes of this (now used) block that the extents won or
+# lost: ../2026-12-24h/veto_check.py at N=1 on each of the 36 (every end equals arm B's line).
+for e in $(cat /tmp/rx/judge.txt); do   # the 22 won and 14 lost, dealt to two processes
+  $py docs/recipes/2026-12-24h/veto_check.py 1 $e $V/judge/veto_$e.json
+done > $V/judge/judge.log
+$py docs/recipes/2026-12-24i/judge_summary.py
+#   won: 22 episodes, 78 distinct vetoes, 17 within 3 m of the target (8 episodes), 16 in a true
+#     room of the named kind;
+#   lost: 14 episodes, 65 distinct vetoes, 33 within 3 m of the target (9 episodes), 35 in a true
+#     room of the named kind.
+# So the losses are mostly the veto refusing the true target, the recogniser reading the target's
+# own room as another kind, and the vetoes are permanent: 36 % of all (51 of 143) were in a room of
+# the named kind.
+
+# 00:54 UTC, DECLARED before it runs: arm A (the shipped stack, no extents) on the 235 acting
+# episodes of FRESH val 3120..3599 (acting_3120.txt: the instruction names a room in READ_KINDS),
+# as the baseline of a LATER declared rule for a variant of the extents' use (the next step the
+# judge above names: a veto that is not permanent). Nothing is read from it until that variant's
+# arm B on the same episodes is complete; that rule is declared before the variant is built. If the
+# shipped code path changes before then, arm A is checked by rerunning some of its episodes.
+awk 'NR % 2 == 1' $V/acting_3120.txt > $V/episodes_3120_0.txt
+awk 'NR % 2 == 0' $V/acting_3120.txt > $V/episodes_3120_1.txt
+for k in 0 1; do
+  EPISODES=$V/episodes_3120_$k.txt PLANNER=fast $py docs/recipes/2026-12-24i/vln_list.py seek $V/val_3120_shipped_$k.json val > $V/val_3120_shipped_$k.log &
+done
+wait
