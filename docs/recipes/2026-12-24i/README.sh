@@ -76,3 +76,19 @@ for k in 0 1; do
   EPISODES=$V/episodes_3120_$k.txt PLANNER=fast $py docs/recipes/2026-12-24i/vln_list.py seek $V/val_3120_shipped_$k.json val > $V/val_3120_shipped_$k.log &
 done
 wait
+
+# 00:55 UTC, DECLARED before the variant is built (arm A of 00:54 is running, unread). The variant:
+# the room extents with a veto that can be undone (`Seeker(room_extents=, extents_hold=True)`):
+# an estimate in a room read as another kind is HELD, not refuted (its evidence is kept, it is
+# only skipped while held); a held place is released as soon as its room no longer reads as
+# another kind, and all are released (the extents then veto nothing) once the frontier search
+# has no frontier left. The frontier cost is unchanged. Built and smoke-run on USED val seeds only
+# (the judged episodes of this block, 2520..2999).
+# Arm B = ROOM_EXTENTS=1 EXTENTS_HOLD=1 through the recipe committed when arm B starts, on the
+# same 235 acting episodes of fresh val 3120..3599, paired with arm A (the other 245 episodes:
+# zeros, by construction, as above).
+# Rule: the usual one (dSR >= 0, dCol <= 0, one paired 95 % CI excluding 0 the better way) over
+# the 480 episodes. Met: the variant becomes the seek default (`reasoner.seek_room_extents` with
+# the hold) and ONE test shot runs on VLN test 200000..200199, paired with today's shipped test
+# logs (2026-12-24h test_vln_shipped_now_* on the 87 acting episodes, test_vln_extents_* lines on
+# the other 113, as test_pair.py). Not met: it stays opt-in, no test run.
