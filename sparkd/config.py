@@ -221,6 +221,10 @@ class ReasonerSettings(Section):
     # 2026-12-25 00:42 UTC: its confirmation on fresh val failed, +1.7 [-0.6, +4.2] SR and +1.0
     # [-0.8, +3.1] contacts over 480 paired, docs/models.md)
     seek_room_extents: bool = False
+    # seek_room_extents: hold such an estimate instead of refuting it, release it when its room
+    # reads as the named kind again, and release all when the search runs out (the seeker's
+    # `extents_hold`; opt-in, declared 2026-12-25 00:55 UTC, not yet run on val)
+    seek_extents_hold: bool = False
     # seek: the route to a target estimate starts on a copy of the explorer's map, everything seen
     # so far, instead of an empty map (the seeker's `route_memory`)
     seek_route_memory: bool = False
@@ -263,6 +267,10 @@ class ReasonerSettings(Section):
             )
         if self.backend == "embedded" and self.device != "cpu":
             raise ValueError("the embedded VLM runs on the CPU; device is for backend hf")
+        if self.seek_extents_hold and not self.seek_room_extents:
+            raise ValueError(
+                "seek_extents_hold changes the room extents' veto: set seek_room_extents too"
+            )
         return self
 
 

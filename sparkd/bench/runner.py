@@ -354,7 +354,7 @@ def models_in_use(task: str = "pointnav") -> dict[str, str]:
     "walker_memory"; for the other tasks "slot_walker_memory"), comma-separated; reasoner: "shipped", or the checkpoints that replace the shipped ones
     ("vlm:PATH", "hf:PATH", "bridge:PATH", "meanpool:PATH", "front_end:seek", "detector:PATH",
     "seek_size_check", "seek_turn_clamp_deg:DEG", "seek_room_net" or "seek_room_net:PATH",
-    "seek_room_extents" or "seek_room_extents:PATH",
+    "seek_room_extents" or "seek_room_extents:PATH", "seek_extents_hold",
     "seek_route_memory", "seek_wall_lines", "seek_frontier_gain:G", "seek_frontier_hold_m:M",
     comma-separated)."""
     from sparkd.config import resolve_config
@@ -382,6 +382,8 @@ def models_in_use(task: str = "pointnav") -> dict[str, str]:
         if r.seek_room_extents:
             path = r.room_net_checkpoint
             parts.append("seek_room_extents" if path is None else f"seek_room_extents:{path}")
+            if r.seek_extents_hold:
+                parts.append("seek_extents_hold")
         parts += [k for k in ("seek_route_memory", "seek_wall_lines") if getattr(r, k)]
         if r.seek_frontier_gain > 0:
             parts.append(f"seek_frontier_gain:{r.seek_frontier_gain:g}")

@@ -145,10 +145,16 @@ class TargetEvidence:
         target = blocks > 0.5
         return visible > SURE_P and bool(target.any()) and float(bd[target].min()) <= NEAR_M
 
-    def best(self) -> tuple[np.ndarray, float]:
+    def best(self, skip: list[np.ndarray] | None = None) -> tuple[np.ndarray, float]:
         """The cell of most evidence over its 3×3 neighbourhood (a saturated plateau has no single
-        maximum): its centre (world xy) and its own log-odds."""
-        i = int(np.argmax(ndimage.uniform_filter(self.L, 3, mode="constant")))
+        maximum): its centre (world xy) and its own log-odds. `skip`: world points whose cells
+        within REFUTE_M are passed over (their evidence is kept)."""
+        score = ndimage.uniform_filter(self.L, 3, mode="constant")
+        if skip:
+            centres = self.centres()
+            for xy in skip:
+                score[np.hypot(*(centres - xy).transpose(2, 0, 1)) <= REFUTE_M] = -np.inf
+        i = int(np.argmax(score))
         r, c = np.unravel_index(i, self.L.shape)
         return self.origin + (np.array([c, r]) + 0.5) * RES_M, float(self.L.flat[i])
 

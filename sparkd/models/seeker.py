@@ -132,6 +132,7 @@ class Seeker:
         explore_gain: float = 0.0,
         explore_hold_m: float = 0.0,
         room_extents: RoomRecogniser | None = None,
+        extents_hold: bool = False,
     ) -> None:
         """`direction_filter`: no target where the instruction's stated direction says it is
         not; `room_check`: refuse an estimate beside an object the named room cannot hold
@@ -153,7 +154,10 @@ class Seeker:
         at a re-pick (`Explorer(gain=, hold_m=)`); `room_extents`: split the own map into rooms
         read whole by this recogniser, refuse estimates in a room read as another kind than the
         named one and make its frontiers dearer (`RoomExtents`; no room named, or one not in
-        `READ_KINDS`: no effect)."""
+        `READ_KINDS`: no effect); `extents_hold`: the extents hold such an estimate instead of
+        refuting it (its evidence is kept; it is skipped while its room reads as another kind),
+        and release every held place for good, vetoing nothing more, when the frontier search
+        finds no frontier while a place is held."""
         if turn_clamp_deg is not None and not 0.0 < turn_clamp_deg <= 180.0:
             raise ValueError(f"turn_clamp_deg must be in (0, 180], got {turn_clamp_deg}")
         phrase = target_phrase(instruction)
@@ -204,6 +208,10 @@ class Seeker:
         self.room_vetoes = 0
         self.room_net_vetoes = 0  # of those, by the room recogniser's readings
         self.extent_vetoes = 0  # of those, by a room of the own map read whole
+        self.extents_hold = extents_hold
+        self.held: list[np.ndarray] = []  # estimates the extents hold (extents_hold)
+        self.extent_releases = 0  # held places released, their room read again as the named kind
+        self.extents_lifted = False  # the search ran out while a place was held: no more vetoes
         self.sizes = (size_prior or shipped_size_prior()) if size_check else None
         self.measured: list[tuple[np.ndarray, Extent]] = []  # (world xy, extent) of the target
         self.size_vetoes = 0
@@ -282,30 +290,51 @@ class Seeker:
         """Do the room recogniser's readings around `xy` say another room than the named one,
         does the own map's room holding `xy` read whole as another kind, or does an object the named room cannot hold stand within CONTEXT_M of `xy` (not
         within OWN_M: the estimate's own surface)?"""
+        return self._room_veto(xy) is not None
+
+    def _room_veto(self, xy: np.ndarray) -> str | None:
+        """Which check of `other_room` refuses `xy` ("room_net", "extents", "context"; counted),
+        or None."""
         if self.rooms is not None and self.rooms.refutes(xy):
             self.room_net_vetoes += 1
-            return True
-        if self.extents is not None and self.extents.other_kind(xy):
+            return "room_net"
+        if self.extents is not None and not self.extents_lifted and self.extents.other_kind(xy):
             self.extent_vetoes += 1
-            return True
+            return "extents"
         if not self.context:
-            return False
+            return None
         ce = self.context_ev
         d = np.hypot(*(ce.centres() - xy).transpose(2, 0, 1))
         ring = (d <= CONTEXT_M) & (d > OWN_M)
-        return bool(ring.any()) and float(ce.L[ring].max()) >= CONTEXT_GO
+        near = bool(ring.any()) and float(ce.L[ring].max()) >= CONTEXT_GO
+        return "context" if near else None
+
+    def _veto(self, xy: np.ndarray, by: str) -> None:
+        """Refute `xy` for the episode, or hold it when the extents vetoed it (`extents_hold`)."""
+        self.room_vetoes += 1
+        if by == "extents" and self.extents_hold:
+            self.held.append(np.asarray(xy, np.float64).copy())
+        else:
+            self.evidence.refute(xy)
+
+    def _release(self) -> None:
+        """Let go of the held places whose room no longer reads as another kind."""
+        assert self.extents is not None
+        keep = [xy for xy in self.held if self.extents.other_kind(xy)]
+        self.extent_releases += len(self.held) - len(keep)
+        self.held = keep
 
     def _decide(self, pose: np.ndarray, depth: np.ndarray, t: float) -> None:
         ev = self.evidence
-        if self.est is not None and self.other_room(self.est):
-            ev.refute(self.est)
-            self.room_vetoes += 1
+        if self.held:
+            self._release()
+        if self.est is not None and (by := self._room_veto(self.est)) is not None:
+            self._veto(self.est, by)
             self.est = self.route = None
-        xy, score = ev.best()
-        if score >= GO and self.other_room(xy):
-            ev.refute(xy)
-            self.room_vetoes += 1
-            xy, score = ev.best()
+        xy, score = ev.best(self.held)
+        if score >= GO and (by := self._room_veto(xy)) is not None:
+            self._veto(xy, by)
+            xy, score = ev.best(self.held)
         est = self.est
         if (
             est is not None
@@ -336,6 +365,9 @@ class Seeker:
                 self.est = est = self.route = None
         if self.route is None or est is None:
             wp = self.explorer.waypoint(pose, self.head)
+            if self.held and self.explorer.frontier is None:  # the search ran out
+                self.extent_releases += len(self.held)
+                self.held, self.extents_lifted = [], True
         elif float(np.hypot(*(pose[:2] - est))) < DIRECT_M and self._direct_ok(pose[:2], est):
             wp = est
         else:

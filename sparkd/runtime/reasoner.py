@@ -114,6 +114,7 @@ class Reasoner:
             self.room_extents: Any = None  # the same recogniser, for the own map's rooms
             use_net = bool(rcfg.get("seek_room_net", False))
             use_extents = bool(rcfg.get("seek_room_extents", False))
+            self.extents_hold = bool(rcfg.get("seek_extents_hold", False))
             if use_net or use_extents:
                 from sparkd.models.room_net import RoomRecogniser
 
@@ -132,6 +133,7 @@ class Reasoner:
             "room_vetoes": 0,
             "room_net_vetoes": 0,
             "extent_vetoes": 0,
+            "extent_releases": 0,
             "size_vetoes": 0,
         }
         self.say_refused = 0  # front-end answers with a word outside the VLM's vocabulary
@@ -230,6 +232,7 @@ class Reasoner:
                     turn_clamp_deg=self.turn_clamp_deg,
                     room_net=self.room_net,
                     room_extents=self.room_extents,
+                    extents_hold=self.extents_hold,
                     route_memory=self.route_memory,
                     wall_lines=self.wall_lines,
                     explore_gain=self.frontier_gain,
@@ -246,8 +249,8 @@ class Reasoner:
         """Estimates the seekers refused over all episodes: `refuted` (not sure on arrival),
         `room_vetoes` (beside an object the named room cannot hold, or, of those,
         `room_net_vetoes`: where the room recogniser reads another room, and `extent_vetoes`: in a
-        room of the own map read whole as another kind) or `size_vetoes` (sure, but of another
-        size than the target's name)."""
+        room of the own map read whole as another kind; `extent_releases`: of those held, let go
+        again) or `size_vetoes` (sure, but of another size than the target's name)."""
         now = getattr(self.seeker, what) if self.seeker is not None else 0
         return self._seek_past[what] + int(now)
 
@@ -457,6 +460,7 @@ def main(comp: Component) -> None:
         "seek_room_vetoes": float(r.seek_count("room_vetoes")),
         "seek_room_net_vetoes": float(r.seek_count("room_net_vetoes")),
         "seek_extent_vetoes": float(r.seek_count("extent_vetoes")),
+        "seek_extent_releases": float(r.seek_count("extent_releases")),
         "seek_size_vetoes": float(r.seek_count("size_vetoes")),
         "say_refused": float(r.say_refused),
     }

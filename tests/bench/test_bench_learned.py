@@ -221,6 +221,7 @@ def test_the_walker_memory_through_components(tmp_path: Path) -> None:
     [
         (("SEEK_ROOM_EXTENTS",), "seek_room_extents"),
         (("SEEK_ROOM_NET", "SEEK_ROOM_EXTENTS"), "seek_room_net,seek_room_extents"),
+        (("SEEK_ROOM_EXTENTS", "SEEK_EXTENTS_HOLD"), "seek_room_extents,seek_extents_hold"),
         (("SEEK_ROUTE_MEMORY", "SEEK_WALL_LINES"), "seek_route_memory,seek_wall_lines"),
         (
             ("SEEK_FRONTIER_GAIN=0.5", "SEEK_FRONTIER_HOLD_M=2"),
@@ -233,7 +234,8 @@ def test_the_seekers_options_through_components(
 ) -> None:
     """The seeker's opt-in options reach the reasoner process: `reasoner.seek_room_extents` (it
     loads the shipped room recogniser, read per room of the own map), that with
-    `reasoner.seek_room_net` (one recogniser shared), `reasoner.seek_route_memory` with
+    `reasoner.seek_room_net` (one recogniser shared), with `reasoner.seek_extents_hold` (the
+    veto held, not refuted), `reasoner.seek_route_memory` with
     `reasoner.seek_wall_lines`, `reasoner.seek_frontier_gain` with `reasoner.seek_frontier_hold_m`.
     Test episode 200000 names the lobby; with each the seeker still reaches the red couch and
     stops, and the rows name the options."""

@@ -145,3 +145,50 @@ def test_the_seeker_reads_extents_only_for_an_instruction_that_names_a_room(
     both.extents.S, both.extents.map = other.S, other.map
     both.extents.split()
     assert cost(xy) == pytest.approx(both.rooms.distance_to_named(xy) + xmod.FRONTIER_M)
+
+
+def test_a_held_estimate_keeps_its_evidence_and_is_released_when_its_room_reads_right(
+    recogniser: RoomRecogniser,
+) -> None:
+    """`extents_hold`: an estimate in a room read as another kind is skipped, not refuted; when
+    the room reads as the named kind it is the estimate again; and when the search runs out
+    while a place is held, the extents veto nothing more. Off, the same veto refutes it."""
+    det = TargetDetector.load()
+    spec = next(
+        s
+        for s in make_episodes("vln", "val", 40, seed_offset=9700)
+        if target_room(s.instruction) in xmod.READ_KINDS
+    )
+    w, other = _turn_in_place(recogniser, kind=7)  # its room reads as another kind than 3
+    _, right = _turn_in_place(recogniser, kind=3)  # the same room read as the named kind
+    o = w.observe()
+    xy = w.pose[:2] + np.array([2.0, 0.0])  # beyond ARRIVE_M: no arrival check
+    assert other.other_kind(xy) and not right.other_kind(xy)
+
+    def seeker(hold: bool, seen: bool = True) -> Seeker:
+        sk = Seeker(spec.instruction, det, w.pose, 90.0, room_extents=recogniser, extents_hold=hold)
+        sk.extents = other
+        if seen:  # the explorer has frontiers to go to
+            sk.explorer.map.update(o.depth, w.pose, 0.0)
+        r, c = sk.evidence.cell(xy)  # type: ignore[misc]
+        sk.evidence.L[r - 1 : r + 2, c - 1 : c + 2] = 6.0  # a sure estimate at xy
+        return sk
+
+    refuting = seeker(hold=False)
+    refuting._decide(w.pose, o.depth, 0.0)
+    assert refuting.est is None and refuting.evidence.at(xy) < 0.0  # refuted for the episode
+
+    sk = seeker(hold=True)
+    sk._decide(w.pose, o.depth, 0.0)
+    assert sk.est is None and sk.extent_vetoes >= 1 and len(sk.held) >= 1
+    assert sk.evidence.at(xy) == 6.0 and not sk.extents_lifted  # kept, and the search goes on
+    assert sk.explorer.frontier is not None
+    sk.extents = right  # more views: the room now reads as the named kind
+    sk._decide(w.pose, o.depth, 0.1)
+    assert not sk.held and sk.extent_releases >= 1
+    assert sk.est is not None and float(np.hypot(*(sk.est - xy))) <= 0.3
+
+    blind = seeker(hold=True, seen=False)  # nothing seen: the search finds no frontier
+    blind._decide(w.pose, o.depth, 0.0)
+    assert blind.extents_lifted and not blind.held and blind.extent_releases >= 1
+    assert not blind.other_room(xy)  # lifted: the extents veto nothing more
