@@ -92,3 +92,18 @@ wait
 # the hold) and ONE test shot runs on VLN test 200000..200199, paired with today's shipped test
 # logs (2026-12-24h test_vln_shipped_now_* on the 87 acting episodes, test_vln_extents_* lines on
 # the other 113, as test_pair.py). Not met: it stays opt-in, no test run.
+# Built after the 00:55 declaration (commit 1e9bd3f): `Seeker(extents_hold=)`,
+# `TargetEvidence.best(skip=)`, `reasoner.seek_extents_hold` (opt-in), vln_list.py EXTENTS_HOLD=1.
+# Looked at before arm B, on USED val seeds only (2530 and 2717 of the judged block):
+# ROOM_EXTENTS=1 without the hold prints lines identical to arm B's of the 23:44 block (the code
+# path without holds is unchanged), and with the hold 2530 is lost (the held place is released
+# and it stops at it, 6.05 m) and 2717 won (1.69 m). Nothing was tuned.
+printf "2530\n2717\n" > /tmp/rx/smoke2.txt
+EPISODES=/tmp/rx/smoke2.txt ROOM_EXTENTS=1 PLANNER=fast $py docs/recipes/2026-12-24i/vln_list.py seek /tmp/rx/s2_b.json val
+EPISODES=/tmp/rx/smoke2.txt ROOM_EXTENTS=1 EXTENTS_HOLD=1 PLANNER=fast $py docs/recipes/2026-12-24i/vln_list.py seek /tmp/rx/s2_h.json val
+
+# 01:04 UTC, arm B of the 00:55 rule starts, code at 1e9bd3f; arm A still running and unread.
+for k in 0 1; do
+  EPISODES=$V/episodes_3120_$k.txt ROOM_EXTENTS=1 EXTENTS_HOLD=1 PLANNER=fast $py docs/recipes/2026-12-24i/vln_list.py seek $V/val_3120_hold_$k.json val > $V/val_3120_hold_$k.log &
+done
+wait
