@@ -32,16 +32,6 @@ def ci(d: np.ndarray) -> tuple[float, float, float]:
     return 100 * d.mean(), 100 * np.percentile(bs, 2.5), 100 * np.percentile(bs, 97.5)
 
 
-acting = sorted(int(x) for k in (0, 1) for x in open(f"{V}/episodes_{k}.txt").read().split())
-a = lines([f"{V}/val_shipped_{k}.log" for k in (0, 1)])
-b = lines([f"{V}/val_extents_{k}.log" for k in (0, 1)])
-assert sorted(a) == sorted(b) == acting, "both arms must hold exactly the acting episodes"
-ha = lines([f"{H}/val_{o}_shipped.log" for o in (2280, 2400)])
-hb = lines([f"{H}/val_{o}_extents.log" for o in (2280, 2400)])
-assert sorted(ha) == sorted(hb) == list(range(2280, 2520))
-zeros = 480 - len(acting)
-
-
 def report(name: str, pairs: list[tuple[tuple[int, int, str], tuple[int, int, str]]], extra: int) -> bool:
     """`extra` more pairs whose difference is zero (the episodes where the extents do nothing)."""
     d = {k: np.array([y[k] - x[k] for x, y in pairs] + [0] * extra, float) for k in (0, 1)}
@@ -63,13 +53,22 @@ def arms(name: str, pairs: list[tuple[tuple[int, int, str], tuple[int, int, str]
         print(f"  {name} {arm}: SR {s[0]:.1f} [{s[1]:.1f}, {s[2]:.1f}] Col {c:.1f} over {len(pairs)} {ends}")
 
 
-block = [(a[e], b[e]) for e in acting]
-h_all = [(ha[e], hb[e]) for e in sorted(ha)]
-h_act = [int(x) for x in open(f"{V}/acting_2280.txt").read().split()]
-assert all(ha[e] == hb[e] for e in ha if e not in h_act), "a line differs where the extents do nothing"
-met_block = report("block 2520..2999", block, zeros)
-arms("block acting", block)
-report("2026-12-24h 2280..2519", h_all, 0)
-met_pool = report("pool 2280..2999", h_all + block, zeros)
-arms("pool acting", [(ha[e], hb[e]) for e in h_act] + block)
-print(f"confirmation {'MET' if met_block and met_pool else 'NOT met'} (the block and the pool must both meet the rule)")
+if __name__ == "__main__":
+    acting = sorted(int(x) for k in (0, 1) for x in open(f"{V}/episodes_{k}.txt").read().split())
+    a = lines([f"{V}/val_shipped_{k}.log" for k in (0, 1)])
+    b = lines([f"{V}/val_extents_{k}.log" for k in (0, 1)])
+    assert sorted(a) == sorted(b) == acting, "both arms must hold exactly the acting episodes"
+    ha = lines([f"{H}/val_{o}_shipped.log" for o in (2280, 2400)])
+    hb = lines([f"{H}/val_{o}_extents.log" for o in (2280, 2400)])
+    assert sorted(ha) == sorted(hb) == list(range(2280, 2520))
+    zeros = 480 - len(acting)
+    block = [(a[e], b[e]) for e in acting]
+    h_all = [(ha[e], hb[e]) for e in sorted(ha)]
+    h_act = [int(x) for x in open(f"{V}/acting_2280.txt").read().split()]
+    assert all(ha[e] == hb[e] for e in ha if e not in h_act), "a line differs where the extents do nothing"
+    met_block = report("block 2520..2999", block, zeros)
+    arms("block acting", block)
+    report("2026-12-24h 2280..2519", h_all, 0)
+    met_pool = report("pool 2280..2999", h_all + block, zeros)
+    arms("pool acting", [(ha[e], hb[e]) for e in h_act] + block)
+    print(f"confirmation {'MET' if met_block and met_pool else 'NOT met'} (the block and the pool must both meet the rule)")
