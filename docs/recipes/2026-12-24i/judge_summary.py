@@ -8,20 +8,11 @@ reading the right room as another kind).
 """
 
 import json
-import re
+import runpy
+from pathlib import Path
 
+lines = runpy.run_path(str(Path(__file__).parent / "confirm_pair.py"), run_name="confirm_pair")["lines"]
 V = "docs/results/f3_val/2026-12-24i"
-
-
-def lines(paths: list[str]) -> dict[int, tuple[int, int, str]]:
-    out = {}
-    for p in paths:
-        for line in open(p):
-            m = re.match(r"^(\d+) (\d) (\d) ([\d.]+) (\w+)", line)
-            if m:
-                out[int(m.group(1))] = (int(m.group(2)), int(m.group(3)), m.group(5))
-    return out
-
 
 a = lines([f"{V}/val_shipped_{k}.log" for k in (0, 1)])
 b = lines([f"{V}/val_extents_{k}.log" for k in (0, 1)])
