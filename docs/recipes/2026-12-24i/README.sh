@@ -107,3 +107,16 @@ for k in 0 1; do
   EPISODES=$V/episodes_3120_$k.txt ROOM_EXTENTS=1 EXTENTS_HOLD=1 PLANNER=fast $py docs/recipes/2026-12-24i/vln_list.py seek $V/val_3120_hold_$k.json val > $V/val_3120_hold_$k.log &
 done
 wait
+
+# 2026-12-25 05:32 UTC (started then: .venv had to be made first), a new session: the machine of the last one was shut down mid-run, so the
+# arms above stopped short (arm A: 224 of 235 lines, arm B: 106 of 235; no line was read beyond
+# the tails that show where each stopped). Each episode is seeded by its own index, so only the
+# missing ones run, code unchanged (HEAD differs from 1e9bd3f only in recipes and a docstring),
+# into new logs beside the old; hold_pair.py reads val_3120_{arm}_{k}*.log.
+for f in $V/val_3120_{shipped,hold}_{0,1}.log; do grep -oE '^[0-9]+ [01] [01] ' $f | awk '{print $1}'; done  # what is done
+# rest_3120_{shipped_0a,hold_0a,hold_0b,hold_1a,hold_1b}.txt: the missing indices of each list
+EPISODES=$V/rest_3120_shipped_0a.txt PLANNER=fast $py docs/recipes/2026-12-24i/vln_list.py seek $V/val_3120_shipped_0a.json val > $V/val_3120_shipped_0a.log &
+for r in 0a 0b 1a 1b; do
+  EPISODES=$V/rest_3120_hold_$r.txt ROOM_EXTENTS=1 EXTENTS_HOLD=1 PLANNER=fast $py docs/recipes/2026-12-24i/vln_list.py seek $V/val_3120_hold_$r.json val > $V/val_3120_hold_$r.log &
+done
+wait
