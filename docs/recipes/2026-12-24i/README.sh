@@ -120,3 +120,25 @@ for r in 0a 0b 1a 1b; do
   EPISODES=$V/rest_3120_hold_$r.txt ROOM_EXTENTS=1 EXTENTS_HOLD=1 PLANNER=fast $py docs/recipes/2026-12-24i/vln_list.py seek $V/val_3120_hold_$r.json val > $V/val_3120_hold_$r.log &
 done
 wait
+
+# 05:54 UTC, both arms complete (arm A 235, arm B 235 lines), read together for the first time:
+$py docs/recipes/2026-12-24i/hold_pair.py
+# block 3120..3599, hold (480 paired): dSR +4.0 [+1.5, +6.7]  dCol -0.8 [-2.9, +1.2]  29 up, 10 down  rule MET
+#   acting shipped: SR 25.5 [20.0, 31.1] Col 18.3 over 235 {'stop': 114, 'timeout': 78, 'collision': 43}
+#   acting extents: SR 33.6 [27.7, 40.0] Col 16.6 over 235 {'stop': 105, 'timeout': 91, 'collision': 39}
+# ("acting extents" is arm B, the extents with the hold.) The rule is MET: as declared at 00:55,
+# the variant becomes the seek default (reasoner.seek_room_extents and reasoner.seek_extents_hold
+# true) and ONE test shot follows on VLN test 200000..200199, paired as test_pair.py.
+
+# 05:55 UTC, the ONE test shot of the 00:55 rule: arm B (ROOM_EXTENTS=1 EXTENTS_HOLD=1, code at
+# 0af5f57, the same path as arm B on val) on the 87 acting episodes of VLN test 200000..200199
+# (acting_episodes.py lists exactly 2026-12-24h's extents_used_episodes.txt), dealt to 4
+# processes. Paired by test_pair.py here: shipped = 2026-12-24h test_vln_shipped_now_* on these
+# 87; the other 113 are zero differences by construction (as on val).
+T=docs/results/f3_test/2026-12-24i
+$py docs/recipes/2026-12-24i/acting_episodes.py test 0 200 /tmp/rx/acting_test.txt
+awk '{print > ("'$T'/test_acting_" ((NR-1)%4) ".txt")}' /tmp/rx/acting_test.txt
+for k in 0 1 2 3; do
+  EPISODES=$T/test_acting_$k.txt ROOM_EXTENTS=1 EXTENTS_HOLD=1 PLANNER=fast $py docs/recipes/2026-12-24i/vln_list.py seek $T/test_vln_hold_$k.json test > $T/test_vln_hold_$k.log &
+done
+wait
