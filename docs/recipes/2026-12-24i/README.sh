@@ -142,3 +142,23 @@ for k in 0 1 2 3; do
   EPISODES=$T/test_acting_$k.txt ROOM_EXTENTS=1 EXTENTS_HOLD=1 PLANNER=fast $py docs/recipes/2026-12-24i/vln_list.py seek $T/test_vln_hold_$k.json test > $T/test_vln_hold_$k.log &
 done
 wait
+
+# 06:00 UTC, DECLARED before any run on these seeds: a confirmation of the new default (the
+# extents with the hold), as the 23:44 one was of the extents alone. Fresh val 3600..4079 (480;
+# no session has used 3600..4999); both arms only on its 217 acting episodes (the other 263 are
+# zero differences by construction). Arm A: the seek front-end as shipped before today
+# (vln_list.py without ROOM_EXTENTS); arm B: ROOM_EXTENTS=1 EXTENTS_HOLD=1. Code as at this
+# commit; nothing is read from either arm until both are complete.
+# Rule: MET iff this block meets the usual rule (dSR >= 0, dCol <= 0, one paired 95 % CI
+# excluding 0 the better way) over its 480, AND so does its pool with the 3120..3599 block (960).
+# Met: the hold stays the default. Not met: reasoner.seek_room_extents and seek_extents_hold go
+# back to false. No test run follows either way (the one test shot of the 00:55 rule is running).
+$py docs/recipes/2026-12-24i/acting_episodes.py val 3600 4080 $V/acting_3600.txt  # 217 of 480
+awk 'NR % 2 == 1' $V/acting_3600.txt > $V/episodes_3600_0.txt
+awk 'NR % 2 == 0' $V/acting_3600.txt > $V/episodes_3600_1.txt
+for k in 0 1; do
+  EPISODES=$V/episodes_3600_$k.txt PLANNER=fast $py docs/recipes/2026-12-24i/vln_list.py seek $V/val_3600_shipped_$k.json val > $V/val_3600_shipped_$k.log &
+  EPISODES=$V/episodes_3600_$k.txt ROOM_EXTENTS=1 EXTENTS_HOLD=1 PLANNER=fast $py docs/recipes/2026-12-24i/vln_list.py seek $V/val_3600_hold_$k.json val > $V/val_3600_hold_$k.log &
+done
+wait
+$py docs/recipes/2026-12-24i/hold_confirm_pair.py
