@@ -162,3 +162,15 @@ for k in 0 1; do
 done
 wait
 $py docs/recipes/2026-12-24i/hold_confirm_pair.py
+# 06:20 UTC, the test shot complete (87 lines), read:
+$py docs/recipes/2026-12-24i/hold_test_pair.py
+# test 200000..200199, hold vs shipped (200 paired): dSR +0.0 [-3.5, +3.5]  dCol +4.5 [+1.0, +8.0]  7 up, 7 down  rule not met
+#   the 87 only, hold vs shipped (87 paired): dSR +0.0 [-8.0, +8.0]  dCol +10.3 [+3.4, +18.4]  7 up, 7 down  rule not met
+#   the 87 only, hold vs extents without it (87 paired): dSR -1.1 [-9.2, +5.7]  dCol +3.4 [-2.3, +9.2]  5 up, 6 down  rule not met
+#   acting shipped: SR 25.3 [16.1, 34.5] Col 12.6 over 87 {'stop': 44, 'timeout': 32, 'collision': 11}
+#   acting extents: SR 25.3 [16.1, 34.5] Col 23.0 over 87 {'stop': 33, 'timeout': 34, 'collision': 20}
+# shipped over 200: SR 28.5 [22.5, 35.0] Col 13.5
+# hold over 200: SR 28.5 [22.0, 35.0] Col 18.0
+# The val gain does not reach test, and contacts rise there (11 -> 20 on the 87). Nothing is
+# chosen on test: the default follows the val rules (the 06:00 confirmation decides whether it
+# stays).
