@@ -216,15 +216,16 @@ class ReasonerSettings(Section):
     # seek_room_net and seek_room_extents: None = the shipped room recogniser
     room_net_checkpoint: Path | None = None
     # seek: the own map split into rooms, each read whole by that recogniser; estimates in a room
-    # read as another kind than the named one are refused and its frontiers cost more (the
-    # seeker's `room_extents`, `sparkd.models.room_extents`; the default from 2026-12-24 21:13 to
-    # 2026-12-25 00:42 UTC: its confirmation on fresh val failed, +1.7 [-0.6, +4.2] SR and +1.0
-    # [-0.8, +3.1] contacts over 480 paired, docs/models.md)
-    seek_room_extents: bool = False
+    # read as another kind than the named one are vetoed and its frontiers cost more (the
+    # seeker's `room_extents`, `sparkd.models.room_extents`; on by default, with the hold below,
+    # since 2026-12-25, docs/models.md)
+    seek_room_extents: bool = True
     # seek_room_extents: hold such an estimate instead of refuting it, release it when its room
     # reads as the named kind again, and release all when the search runs out (the seeker's
-    # `extents_hold`; opt-in, declared 2026-12-25 00:55 UTC, not yet run on val)
-    seek_extents_hold: bool = False
+    # `extents_hold`; no effect without seek_room_extents). With it the extents became the
+    # default: +4.0 [+1.5, +6.7] SR, -0.8 [-2.9, +1.2] contacts over 480 paired fresh val
+    # episodes, the rule declared 2026-12-25 00:55 UTC before it was built
+    seek_extents_hold: bool = True
     # seek: the route to a target estimate starts on a copy of the explorer's map, everything seen
     # so far, instead of an empty map (the seeker's `route_memory`)
     seek_route_memory: bool = False
@@ -267,10 +268,6 @@ class ReasonerSettings(Section):
             )
         if self.backend == "embedded" and self.device != "cpu":
             raise ValueError("the embedded VLM runs on the CPU; device is for backend hf")
-        if self.seek_extents_hold and not self.seek_room_extents:
-            raise ValueError(
-                "seek_extents_hold changes the room extents' veto: set seek_room_extents too"
-            )
         return self
 
 
