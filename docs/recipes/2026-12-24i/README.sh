@@ -174,3 +174,20 @@ $py docs/recipes/2026-12-24i/hold_test_pair.py
 # The val gain does not reach test, and contacts rise there (11 -> 20 on the 87). Nothing is
 # chosen on test: the default follows the val rules (the 06:00 confirmation decides whether it
 # stays).
+
+# 07:19 UTC, both arms of the 06:00 confirmation complete (217 lines each), read together:
+$py docs/recipes/2026-12-24i/hold_confirm_pair.py
+# block 3600..4079 (480 paired): dSR +2.1 [-0.2, +4.4]  dCol +1.0 [-1.0, +3.1]  22 up, 12 down  rule not met
+#   acting 3600 shipped: SR 29.5 [23.5, 35.5] Col 17.5 over 217 {'stop': 97, 'timeout': 82, 'collision': 38}
+#   acting 3600 extents: SR 34.1 [27.6, 40.6] Col 19.8 over 217 {'stop': 94, 'timeout': 80, 'collision': 43}
+# block 3120..3599 (480 paired): dSR +4.0 [+1.5, +6.7]  dCol -0.8 [-2.9, +1.2]  29 up, 10 down  rule MET
+# pool 3120..4079 (960 paired): dSR +3.0 [+1.2, +4.8]  dCol +0.1 [-1.4, +1.6]  51 up, 22 down  rule not met
+#   acting pool shipped: SR 27.4 [23.2, 31.6] Col 17.9 over 452 {'stop': 211, 'timeout': 160, 'collision': 81}
+#   acting pool extents: SR 33.8 [29.4, 38.3] Col 18.1 over 452 {'stop': 199, 'timeout': 171, 'collision': 82}
+# rule NOT met
+$py docs/recipes/2026-12-24i/hold_flips.py 3600
+# won 22: vetoed 10, released 6, lifted 1; ends A [4, 12, 6] B [21, 1, 0]
+# lost 12: vetoed 6, released 2, lifted 0; ends A [8, 4, 0] B [0, 10, 2]
+# same 183: vetoed 86, released 41, lifted 11; ends A [85, 66, 32] B [73, 69, 41]
+# NOT met (the block's dCol > 0, its SR CI includes 0; the pool's dCol +0.1 > 0): as declared,
+# reasoner.seek_room_extents and reasoner.seek_extents_hold go back to false. No test run.
