@@ -62,8 +62,8 @@ reasoner:
   seek_turn_clamp_deg: null  # seek: the answer names no heading further off (deg); null = as it lies
   seek_room_net: false    # seek: search toward / refuse estimates outside the named room (room recogniser)
   room_net_checkpoint: null  # seek_room_net: null = the shipped room recogniser
-  seek_room_extents: true  # seek: veto estimates in own-map rooms read whole as another kind
-  seek_extents_hold: true  # seek_room_extents: hold, not refute, what they veto
+  seek_room_extents: false  # seek: refuse estimates in own-map rooms read whole as another kind
+  seek_extents_hold: false  # seek_room_extents: hold such estimates, release when the read turns
   seek_route_memory: false  # seek: the route to an estimate starts on the explorer's map
   seek_wall_lines: false  # seek: the explorer's map predicts unseen stretches of seen walls
   seek_frontier_gain: 0.0  # seek: frontier search bonus, m per m of a frontier's length (max 3)

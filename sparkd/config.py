@@ -216,16 +216,17 @@ class ReasonerSettings(Section):
     # seek_room_net and seek_room_extents: None = the shipped room recogniser
     room_net_checkpoint: Path | None = None
     # seek: the own map split into rooms, each read whole by that recogniser; estimates in a room
-    # read as another kind than the named one are vetoed and its frontiers cost more (the
-    # seeker's `room_extents`, `sparkd.models.room_extents`; on by default, with the hold below,
-    # since 2026-12-25, docs/models.md)
-    seek_room_extents: bool = True
+    # read as another kind than the named one are refused and its frontiers cost more (the
+    # seeker's `room_extents`, `sparkd.models.room_extents`; the default from 2026-12-24 21:13 to
+    # 2026-12-25 00:42 UTC, and with the hold below from 06:36 to 07:20 UTC: each time its
+    # confirmation on fresh val failed on contacts, docs/models.md)
+    seek_room_extents: bool = False
     # seek_room_extents: hold such an estimate instead of refuting it, release it when its room
     # reads as the named kind again, and release all when the search runs out (the seeker's
-    # `extents_hold`; no effect without seek_room_extents). With it the extents became the
-    # default: +4.0 [+1.5, +6.7] SR, -0.8 [-2.9, +1.2] contacts over 480 paired fresh val
-    # episodes, the rule declared 2026-12-25 00:55 UTC before it was built
-    seek_extents_hold: bool = True
+    # `extents_hold`): +4.0 [+1.5, +6.7] SR over 480 paired fresh val episodes, then +2.1
+    # [-0.2, +4.4] SR with +1.0 [-1.0, +3.1] contacts over 480 more (pooled +3.0 [+1.2, +4.8] SR,
+    # +0.1 contacts); +0.0 SR and +4.5 [+1.0, +8.0] contacts on its one test shot
+    seek_extents_hold: bool = False
     # seek: the route to a target estimate starts on a copy of the explorer's map, everything seen
     # so far, instead of an empty map (the seeker's `route_memory`)
     seek_route_memory: bool = False
@@ -268,6 +269,10 @@ class ReasonerSettings(Section):
             )
         if self.backend == "embedded" and self.device != "cpu":
             raise ValueError("the embedded VLM runs on the CPU; device is for backend hf")
+        if self.seek_extents_hold and not self.seek_room_extents:
+            raise ValueError(
+                "seek_extents_hold changes the room extents' veto: set seek_room_extents too"
+            )
         return self
 
 

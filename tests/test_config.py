@@ -179,12 +179,13 @@ def test_the_seek_front_end_is_a_reasoner_option() -> None:
     room = resolve_config(overrides={"reasoner.seek_room_net": True})
     assert room.reasoner.seek_room_net and room.reasoner.room_net_checkpoint is None
     assert not resolve_config().reasoner.seek_room_net  # opt-in
-    default = resolve_config().reasoner  # the extents with the hold: the default since 2026-12-25
-    assert default.seek_room_extents and default.seek_extents_hold
-    refute = resolve_config(overrides={"reasoner.seek_extents_hold": False}).reasoner
-    assert refute.seek_room_extents and not refute.seek_extents_hold
-    off = resolve_config(overrides={"reasoner.seek_room_extents": False}).reasoner
-    assert not off.seek_room_extents  # the hold alone is allowed: it only changes the extents
+    assert not resolve_config().reasoner.seek_room_extents  # opt-in again since 2026-12-25
+    on = resolve_config(overrides={"reasoner.seek_room_extents": True})
+    assert on.reasoner.seek_room_extents and not on.reasoner.seek_extents_hold
+    hold = {"reasoner.seek_room_extents": True, "reasoner.seek_extents_hold": True}
+    assert resolve_config(overrides=hold).reasoner.seek_extents_hold
+    with pytest.raises(ConfigError, match="set seek_room_extents too"):
+        resolve_config(overrides={"reasoner.seek_extents_hold": True})
     for key in ("seek_route_memory", "seek_wall_lines"):
         assert not getattr(resolve_config().reasoner, key)  # opt-in
         assert getattr(resolve_config(overrides={f"reasoner.{key}": True}).reasoner, key)

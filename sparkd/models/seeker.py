@@ -47,20 +47,22 @@ frontier search prefers wide frontiers and keeps its pick unless another is much
 (`Explorer(gain=, hold_m=)`). Off by default: −2.2 [−6.6, +2.2] SR over 320 paired val
 episodes, 22 up, 29 down (docs/models.md, session of 2026-12-24 14:13 UTC).
 
-`room_extents` with `extents_hold` (`reasoner.seek_room_extents` and `reasoner.seek_extents_hold`,
-both on by default in the daemon since 2026-12-25: +4.0 [+1.5, +6.7] SR, contacts −0.8
-[−2.9, +1.2] over 480 paired fresh val episodes, 29 up, 10 down, the rule declared before the hold
-was built; `Seeker(room_extents=None)` and `run_vln` in process leave them off unless given a
-recogniser): for an instruction that names a room, the robot's own map is split into rooms and
-the room recogniser's blocks are pooled per room (`sparkd.models.room_extents`; only for the
-kinds it reads whole, `READ_KINDS`). An estimate in a room read whole as another kind is vetoed
-(counted in `extent_vetoes`), and a frontier in such a room costs `FRONTIER_M` more. With
-`extents_hold` the veto holds the estimate: it is skipped while its room reads as another kind,
-its evidence kept, and released when the room reads right again (`extent_releases`) and, with
-every other held place, when the frontier search runs out (after which the extents veto
-nothing). Without the hold the veto refutes the estimate for good: that was the default from
-2026-12-24 21:13 to 2026-12-25 00:42 UTC, until its declared confirmation on 480 more fresh val
-episodes failed (+1.7 [−0.6, +4.2] SR, contacts +1.0 [−0.8, +3.1]; docs/models.md).
+`room_extents` (`reasoner.seek_room_extents`, opt-in; the daemon's default from 2026-12-24 21:13
+UTC, +7.1 [+2.5, +11.7] SR over 240 paired fresh val episodes, until its declared confirmation on
+480 more failed at 2026-12-25 00:42 UTC: +1.7 [−0.6, +4.2] SR, contacts +1.0 [−0.8, +3.1]; pooled
+over 720, +3.5 [+1.4, +5.7] SR with contacts +0.4 [−1.2, +2.1]; `Seeker(room_extents=None)` and
+`run_vln` in process leave it off unless given a recogniser): for an instruction that names a
+room, the robot's own map is split into rooms and the room recogniser's blocks are pooled per
+room (`sparkd.models.room_extents`; only for the kinds it reads whole, `READ_KINDS`); an estimate
+in a room read whole as another kind is refuted (counted in `extent_vetoes`), and a frontier in
+such a room costs `FRONTIER_M` more. With `extents_hold` (`reasoner.seek_extents_hold`, opt-in)
+such an estimate is held instead: skipped while its room reads as another kind, its evidence
+kept, released when the room reads right again (`extent_releases`) and, with every other held
+place, when the frontier search runs out (after which the extents veto nothing). With the hold
+the extents were the default again on 2026-12-25 from 06:36 to 07:20 UTC (+4.0 [+1.5, +6.7] SR
+over 480 paired fresh val episodes), until their declared confirmation on 480 more failed:
++2.1 [−0.2, +4.4] SR, contacts +1.0 [−1.0, +3.1] (pooled over 960, +3.0 [+1.2, +4.8] SR with
+contacts +0.1 [−1.4, +1.6]; on test +0.0 SR, contacts +4.5 [+1.0, +8.0]).
 
 Nothing privileged: the instruction's text, the robot's own RGB-D and pose. Constants as fixed
 before the first run of the 2026-12-21b/c recipes (`evidence_seek.py`, `seek_stream.py`); the

@@ -113,8 +113,8 @@ class Reasoner:
             self.room_net: Any = None
             self.room_extents: Any = None  # the same recogniser, for the own map's rooms
             use_net = bool(rcfg.get("seek_room_net", False))
-            use_extents = bool(rcfg.get("seek_room_extents", True))
-            self.extents_hold = bool(rcfg.get("seek_extents_hold", True))
+            use_extents = bool(rcfg.get("seek_room_extents", False))
+            self.extents_hold = bool(rcfg.get("seek_extents_hold", False))
             if use_net or use_extents:
                 from sparkd.models.room_net import RoomRecogniser
 

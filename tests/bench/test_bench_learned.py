@@ -130,8 +130,8 @@ def test_the_seek_front_end_through_components(tmp_path: Path) -> None:
         out, "--task", "vln", "--methods", "stream", "--modes", "idealized", "--front-end", "seek"
     )
     (row,) = _check_rows(out, {("vln", "stream", "idealized")})
-    # the size check and the room extents with their hold are on by default
-    assert row["reasoner"] == "front_end:seek,seek_size_check,seek_room_extents,seek_extents_hold"
+    # the size check is on by default (the room extents are opt-in)
+    assert row["reasoner"] == "front_end:seek,seek_size_check"
     assert row["end_reason"] == "stop" and row["SR"] == 100.0 and row["NE"] <= 3.0
     cmd = [sys.executable, "-m", "sparkd", "bench", "--out", str(out), "--no-progress",
            "--episodes", "1", "--task", "vln", "--methods", "stream", "--modes", "idealized"]  # fmt: skip
@@ -219,26 +219,24 @@ def test_the_walker_memory_through_components(tmp_path: Path) -> None:
 @pytest.mark.parametrize(
     ("options", "tags"),
     [
-        (("SEEK_EXTENTS_HOLD=false",), "seek_room_extents"),
-        (("SEEK_ROOM_NET",), "seek_room_net,seek_room_extents,seek_extents_hold"),
-        (
-            ("SEEK_ROOM_EXTENTS=false", "SEEK_ROUTE_MEMORY", "SEEK_WALL_LINES"),
-            "seek_route_memory,seek_wall_lines",
-        ),
+        (("SEEK_ROOM_EXTENTS",), "seek_room_extents"),
+        (("SEEK_ROOM_NET", "SEEK_ROOM_EXTENTS"), "seek_room_net,seek_room_extents"),
+        (("SEEK_ROOM_EXTENTS", "SEEK_EXTENTS_HOLD"), "seek_room_extents,seek_extents_hold"),
+        (("SEEK_ROUTE_MEMORY", "SEEK_WALL_LINES"), "seek_route_memory,seek_wall_lines"),
         (
             ("SEEK_FRONTIER_GAIN=0.5", "SEEK_FRONTIER_HOLD_M=2"),
-            "seek_room_extents,seek_extents_hold,seek_frontier_gain:0.5,seek_frontier_hold_m:2",
+            "seek_frontier_gain:0.5,seek_frontier_hold_m:2",
         ),
     ],
 )
 def test_the_seekers_options_through_components(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, options: tuple[str, ...], tags: str
 ) -> None:
-    """The seeker's options reach the reasoner process: `reasoner.seek_extents_hold` off (the
-    room extents, on by default, then refute what they veto), `reasoner.seek_room_net` (one
-    recogniser shared with the extents), `reasoner.seek_room_extents` off (the hold left on does
-    nothing then) with `reasoner.seek_route_memory` and `reasoner.seek_wall_lines`,
-    `reasoner.seek_frontier_gain` with `reasoner.seek_frontier_hold_m`.
+    """The seeker's opt-in options reach the reasoner process: `reasoner.seek_room_extents` (it
+    loads the shipped room recogniser, read per room of the own map), that with
+    `reasoner.seek_room_net` (one recogniser shared), with `reasoner.seek_extents_hold` (the
+    veto held, not refuted), `reasoner.seek_route_memory` with
+    `reasoner.seek_wall_lines`, `reasoner.seek_frontier_gain` with `reasoner.seek_frontier_hold_m`.
     Test episode 200000 names the lobby; with each the seeker still reaches the red couch and
     stops, and the rows name the options."""
     for option in options:
