@@ -238,7 +238,7 @@ class WalkerWatch:
         self,
         executed: np.ndarray,
         trajs: np.ndarray,
-        scores: np.ndarray,
+        scores: np.ndarray | None,
         pose: np.ndarray,
         t: float,
         goal: np.ndarray,
@@ -246,7 +246,8 @@ class WalkerWatch:
     ) -> np.ndarray | None:
         """The robot-frame trajectory to run instead of `executed` (τ* as it would be executed),
         or None to keep τ*. `trajs`/`scores`: the flow's candidates (as they would be executed)
-        and the critic's scores; `goal`: the planner's robot-frame point goal. When τ* passes
+        and the critic's scores (None: no critic, as `select="random"`: every candidate is an
+        option); `goal`: the planner's robot-frame point goal. When τ* passes
         within `danger_m` of a walker, the options are the unvetoed candidates and the escapes:
         of those that keep `danger_m`, the one that gets furthest towards the goal; when none
         does, the clearest one, if it gains `gain_m`."""
@@ -255,7 +256,7 @@ class WalkerWatch:
         if own >= c.danger_m:
             return None
         self.dangers += 1
-        flow = trajs[scores >= c.safe_threshold]
+        flow = trajs if scores is None else trajs[scores >= c.safe_threshold]
         esc, driven = self.escapes(pose, egomap)
         options = np.concatenate([flow, esc]) if len(esc) else flow
         if not len(options):

@@ -370,9 +370,8 @@ def main(comp: Component) -> None:
             pose = np.asarray(obs.pose, np.float64)
             watch.update(egomap, pose[:2], float(obs.stamp))
             cands = retime(res.candidates, planner.point_pace)
-            pick = watch.choose(
-                res.traj, cands, res.scores, pose, float(obs.stamp), goal.xy, egomap
-            )
+            scores = None if ctl.method == "s1_random" else res.scores  # no critic at all
+            pick = watch.choose(res.traj, cands, scores, pose, float(obs.stamp), goal.xy, egomap)
             if pick is not None and rescue is None:
                 rescue = pick
         if isinstance(goal, SlotGoal) and (slot_rescue is not None or slot_watch is not None):

@@ -145,7 +145,8 @@ def run_pointnav(
                     watch.update(egomap, world.pose[:2], world.time)
                     pace = planner.point_pace
                     cands = retime(res.candidates, pace)
-                    pick = watch.choose(traj, cands, res.scores, world.pose, world.time, g, egomap)
+                    scores = None if select == "random" else res.scores  # no critic at all
+                    pick = watch.choose(traj, cands, scores, world.pose, world.time, g, egomap)
                     if pick is not None:
                         traj = pick
                 rescue = None

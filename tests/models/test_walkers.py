@@ -115,6 +115,9 @@ def test_the_walker_memory_only_re_picks_among_the_flows_unvetoed_candidates() -
     assert watch.choose(same[0], same, np.zeros(3), pose, t, goal) is None
     # all vetoed: nothing to re-pick
     assert watch.choose(cands[0], cands, np.full(3, -2.0), pose, t, goal) is None
+    # no critic (`select="random"`, the `s1_random` ablation): every candidate is an option
+    got = watch.choose(cands[0], cands, None, pose, t, goal)
+    assert got is not None and np.allclose(got, cands[1])
     # still remembered 1.5 s after it was last seen (the memory is 2 s), forgotten after that
     egomap = EgoMap()
     egomap.reset(pose[:2], np.array([8.0, 0.0]))
