@@ -26,3 +26,20 @@ for off in 600 800; do
 done
 wait
 $py docs/recipes/2026-12-24e/pair.py $T/test_s1_random_600.json,$T/test_s1_random_800.json $T/test_s1_600.json,$T/test_s1_800.json
+
+# 08:02 UTC, a DIAGNOSTIC (used val seeds; no choice attached): would the seek front-end's VLN
+# timeouts succeed with more time? budget_diag.py runs the shipped stream + seek chain (as
+# vln_list.py) with twice each episode's budget and reads off the outcome under x1, x1.25, x1.5
+# and x2. Episodes: the first 120 of the 217 acting episodes of val 3600..4079 (they name a room
+# in READ_KINDS; used by the 06:00 UTC confirmation of 2026-12-24i), whose shipped arm ran at
+# 4f9870b this morning: the x1 reading is checked against those logs line by line. (On 2280 the
+# 2026-12-24h log, 8.96 m, differs from today's code, 7.33 m, with or without the wrapper: code
+# drift since that run; 3604 of this morning's log matches.)
+V=docs/results/f3_val/2026-12-25
+head -120 docs/results/f3_val/2026-12-24i/acting_3600.txt > $V/budget_eps.txt
+sed -n 1,60p $V/budget_eps.txt > $V/budget_eps_0.txt; sed -n 61,120p $V/budget_eps.txt > $V/budget_eps_1.txt
+cat docs/results/f3_val/2026-12-24i/val_3600_shipped_{0,1}.log > /tmp/ship3600.log
+for k in 0 1; do
+  EPISODES=$V/budget_eps_$k.txt PLANNER=fast LOG=/tmp/ship3600.log $py docs/recipes/2026-12-25/budget_diag.py seek $V/budget_3600_$k.json val > $V/budget_3600_$k.log &
+done
+wait
