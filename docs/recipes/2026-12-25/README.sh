@@ -26,6 +26,14 @@ for off in 600 800; do
 done
 wait
 $py docs/recipes/2026-12-24e/pair.py $T/test_s1_random_600.json,$T/test_s1_random_800.json $T/test_s1_600.json,$T/test_s1_800.json
+# 09:04 UTC read (400 paired, fresh test 200600..200999; host shared with the diagnostic below):
+#   s1 (critic)  SR 71.5 [67.0, 75.8]  Col 13.0 [9.8, 16.2]  ends stop/timeout/contact 284/64/52
+#   s1_random    SR 70.5 [66.2, 75.0]  Col 16.0 [12.5, 19.8]  ends 280/56/64
+#   critic - random: Col -3.0 [-7.0, +0.8], SR +1.0 [-4.0, +6.0] (55 up, 51 down).
+# NOT MET: the CI includes 0. Final, as declared. With the critic gone from its re-pick, the
+# random arm's memory finds more dangers (13559 + 13271 against 12135 + 11675) and re-picks
+# more (16231 re-picks, 41 an episode, against 13145, 33): the walker memory, not the critic, keeps tau* off the
+# walkers in both arms. (Before the memory, 2026-12-23b: -9.5 [-15.5, -3.5] on 200000..200199.)
 
 # 08:02 UTC, a DIAGNOSTIC (used val seeds; no choice attached): would the seek front-end's VLN
 # timeouts succeed with more time? budget_diag.py runs the shipped stream + seek chain (as
