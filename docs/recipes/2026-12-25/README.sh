@@ -51,3 +51,27 @@ for k in 0 1; do
   EPISODES=$V/budget_eps_$k.txt PLANNER=fast LOG=/tmp/ship3600.log $py docs/recipes/2026-12-25/budget_diag.py seek $V/budget_3600_$k.json val > $V/budget_3600_$k.log &
 done
 wait
+# 09:10 UTC read (120 episodes; the x1 reading equals this morning's shipped logs on all 120,
+# success, contact and end reason alike):
+#   budget x1 31.7 % (38) | x1.25 32.5 % (39) | x1.5 35.8 % (43) | x2 35.8 % (43)
+#   ends at x1: 55 stops (36 right), 42 timeouts (2 within 3 m), 23 contacts; at x2: 67 stops
+#   (42 right), 25 timeouts (1 within 3 m), 28 contacts.
+#   The 40 failed timeouts at x1, given twice the time: 6 successes, 6 wrong stops, 5 contacts,
+#   23 still out of time. So time is not the lever: even a free doubling wins +4.2 points, and
+#   more than half of the lost searches do not find the target in twice the time.
+
+# 09:10 UTC, DECLARED before any run: the slot walker memory's second look (the first, 16:56 UTC
+# on 2026-12-24 over val 1960..2279: dSR +1.9 [-2.8, +6.6], dCol -3.1 [-6.9, +0.6], not met).
+# VLN `stream` with the seek front-end, shipped stack, fast planner, on FRESH val 4080..4319
+# (240 episodes, never used): arm A the shipped stack, arm B the same with SLOT_WALKERS=1
+# (`planner.slot_walker_memory`), both run now at this commit. Rule, as for every second look:
+# met iff (1) on this block alone dSR >= 0, dCol <= 0, and one of the two paired 95 % CIs
+# excludes 0 in the better direction, AND (2) the same over this block and the first pooled
+# (560 paired). Met: `planner.slot_walker_memory` becomes the default, and its one test shot is
+# both arms on VLN test episodes never used, 200200..200399 (the next session, if this one has
+# no time left). Not met: it stays opt-in, no test shot.
+for off in 4080 4200; do
+  PLANNER=fast $py docs/recipes/2026-12-24g/vln_eval.py seek 120 $off $V/val_${off}_shipped.json val > $V/val_${off}_shipped.log &
+  SLOT_WALKERS=1 PLANNER=fast $py docs/recipes/2026-12-24g/vln_eval.py seek 120 $off $V/val_${off}_walkers.json val > $V/val_${off}_walkers.log &
+done
+wait
