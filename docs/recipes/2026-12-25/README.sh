@@ -75,3 +75,14 @@ for off in 4080 4200; do
   SLOT_WALKERS=1 PLANNER=fast $py docs/recipes/2026-12-24g/vln_eval.py seek 120 $off $V/val_${off}_walkers.json val > $V/val_${off}_walkers.log &
 done
 wait
+# 09:52 UTC: the four arm processes paused (SIGSTOP) while the fresh-clone CI ran on the two
+# cores, then resumed (SIGCONT); the runs are driven by the simulated clock, so a pause changes
+# no episode. Nothing was read from either arm.
+# 10:30 UTC: the four arm processes stopped (SIGTERM) when the session's time ran out: arm A
+# has 205 of the 240 episodes (4080..: 103, 4200..: 102), arm B 201 (96, 105). NOT READ. The next
+# session runs only the missing episodes into new logs beside these (each episode is seeded by
+# its own index) and reads both arms together under the rule above:
+#   V=docs/results/f3_val/2026-12-25
+#   python docs/recipes/2026-12-22/paired_logs.py <(cat $V/val_{4080,4200}_shipped*.log) <(cat $V/val_{4080,4200}_walkers*.log)
+#   and pooled with the first look: A += 2026-12-24d val_{1960,2060}_shipped.log, val_{2160,2220}_pace10.log;
+#   B += 2026-12-24g val_{1960,2040,2120,2200}_walkers.log.
