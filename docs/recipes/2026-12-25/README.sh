@@ -86,3 +86,20 @@ wait
 #   python docs/recipes/2026-12-22/paired_logs.py <(cat $V/val_{4080,4200}_shipped*.log) <(cat $V/val_{4080,4200}_walkers*.log)
 #   and pooled with the first look: A += 2026-12-24d val_{1960,2060}_shipped.log, val_{2160,2220}_pace10.log;
 #   B += 2026-12-24g val_{1960,2040,2120,2200}_walkers.log.
+# 10:48 UTC (the next session), the missing episodes of both arms run into new logs beside the
+# stopped ones, at 982f641 (no code change since the arms started), each list written by
+# comparing a log's first column with its range:
+#   arm A: rest_4080_shipped.txt (17: 4183..4199), rest_4200_shipped.txt (18: 4302..4319)
+#   arm B: rest_4080_walkers.txt (24: 4176..4199), rest_4200_walkers.txt (15: 4305..4319)
+for off in 4080 4200; do
+  EPISODES=$V/rest_${off}_shipped.txt PLANNER=fast $py docs/recipes/2026-12-24i/vln_list.py seek $V/val_${off}_shipped_rest.json val > $V/val_${off}_shipped_rest.log &
+  EPISODES=$V/rest_${off}_walkers.txt SLOT_WALKERS=1 PLANNER=fast $py docs/recipes/2026-12-24i/vln_list.py seek $V/val_${off}_walkers_rest.json val > $V/val_${off}_walkers_rest.log &
+done
+wait
+# 11:01 UTC read (240 paired each arm; the first look's 320 reproduce +1.9 [-2.8, +6.6] / -3.1 [-6.9, +0.6]):
+cat $V/val_{4080,4200}_shipped*.log > /tmp/A.log; cat $V/val_{4080,4200}_walkers*.log > /tmp/B.log
+$py docs/recipes/2026-12-22/paired_logs.py /tmp/A.log /tmp/B.log
+#   block:  SR A 30.0  B 25.4  B-A -4.6 [-9.6, +0.0]; Col A 12.5  B 12.1  B-A -0.4 [-4.2, +3.3]; 12 up, 23 down
+#   pooled (560): SR A 32.5  B 31.6  B-A -0.9 [-4.3, +2.3]; Col A 13.0  B 11.1  B-A -2.0 [-4.6, +0.7]
+# NOT MET (the block's dSR is below 0, and neither CI excludes 0 in the better direction).
+# `planner.slot_walker_memory` stays opt-in (off by default); no test shot.
