@@ -136,7 +136,7 @@ class PlannerSettings(Section):
     layout_block_p: float | None = Field(default=0.5, gt=0, le=1)
     # the prior: "wall_lines" (seen wall-high straight runs go on through the unseen, up to
     # `wall_lines_m`; `EgoMapConfig.layout_source`) or "learned" (`layout_checkpoint`). The
-    # default since 2026-12-24, with the walker memory below (val choice, docs/models.md);
+    # default since 2026-12-24, with the walker memory below (val choice, docs/models-journal.md);
     # `layout_cost: 0` with `layout_block_p: null` turns the prior off
     layout_source: Literal["learned", "wall_lines"] = "wall_lines"
     wall_lines_m: float = Field(default=8.0, gt=0)

@@ -166,7 +166,7 @@ def test_the_seek_front_end_is_a_reasoner_option() -> None:
     assert resolve_config().reasoner.front_end == "vlm"  # opt-in
     cfg = resolve_config(overrides={"reasoner.front_end": "seek"})
     assert cfg.reasoner.front_end == "seek" and cfg.reasoner.detector_checkpoint is None
-    assert cfg.reasoner.seek_size_check  # on by default (docs/models.md, 2026-12-22)
+    assert cfg.reasoner.seek_size_check  # on by default (docs/models-journal.md, 2026-12-22)
     off = resolve_config(
         overrides={"reasoner.front_end": "seek", "reasoner.seek_size_check": False}
     )

@@ -88,7 +88,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         help="bridge stage: the answers whose hidden states the bridges learn from: the VLM's "
         "own greedy answers, right or wrong (the shipped bridges), or the privileged labels "
         "teacher-forced through the frozen VLM, so that the slots follow what an answer says "
-        "(docs/models.md, session of 2026-12-18 15:15 UTC)",
+        "(docs/models-journal.md, session of 2026-12-18 15:15 UTC)",
     )
     p.add_argument(
         "--visibility",

@@ -12,7 +12,7 @@ condition every convolution on it. Three heads:
 
 Trained by `sparkd train detector` on frames the renderer labels per pixel
 (`SceneRenderer.render_with_ids`), not on the reasoning labels' geometric "visible" test, which
-misses about half of the frames that show the target (docs/models.md, 2026-12-21).
+misses about half of the frames that show the target (docs/models-journal.md, 2026-12-21).
 """
 
 from __future__ import annotations

@@ -2,7 +2,7 @@
 
 The seek front-end's wrong stops are mostly at look-alikes: an object of the target's colour and
 another name that the detector takes for the target (a green plant for the green couch, a white
-counter for the white desk; docs/models.md, 2026-12-21). Their sizes differ where their looks do
+counter for the white desk; docs/models-journal.md, 2026-12-21). Their sizes differ where their looks do
 not: a plant stands 1.3 m, a couch 0.85 m, a counter 0.9 m, a desk 0.75 m, a cabinet 1.1 m.
 
 `measure` reads one frame: the pixels of the detector's target blocks and, in the same image
@@ -20,7 +20,7 @@ train split's scenes (`SizePrior.count`, shipped as `sparkd/assets/size_prior.js
 of the name's range. Thin wall-mounted things (a tv, a whiteboard, a door) cannot be told from
 the wall behind them and are never judged. The visible width is not judged: occlusion, a view
 from the side and the detector's 4-pixel blocks make it wrong too often (val views,
-docs/models.md 2026-12-22).
+docs/models-journal.md 2026-12-22).
 """
 
 from __future__ import annotations

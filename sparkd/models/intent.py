@@ -3,7 +3,7 @@
 The VLN planner is steered by slots only (DESIGN §5). Given the intent "head back" or "head sharp
 left / right" the learned planner, like the PointNav one with a waypoint behind it, proposes short
 hesitant arcs: in the seek front-end's timeouts the robot creeps at 0.0–0.1 m/s for 10–35 s while
-the answer says "head back" (docs/models.md, 2026-12-22 03:08 UTC).
+the answer says "head back" (docs/models-journal.md, 2026-12-22 03:08 UTC).
 
 * `IntentProbe`: a small MLP over the slots that reads the answer's `head` clause (one of
   `HEADINGS`). It is trained per bridge (`sparkd.train.intent`) on the slots of random prefixes of

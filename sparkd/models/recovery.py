@@ -142,7 +142,7 @@ class SlotRecovery(_StallWatch):
     In the seek front-end's timeouts the robot also stands pinned at furniture: the answer says
     "head left" towards a frontier behind a chair the robot touches, every τ* starts into the
     chair, and the body (a unicycle that cannot slide along it) stays where it is for the rest of
-    the episode (docs/models.md, 2026-12-24 08:43 UTC). Here, when the robot has moved less than
+    the episode (docs/models-journal.md, 2026-12-24 08:43 UTC). Here, when the robot has moved less than
     `min_progress_m` in `window_s` and a seen obstacle of its own map lies within `escape_m`, τ*
     is replaced by a straight step of `escape_len_m` off it: along τ*'s own direction where that
     does not lead into the obstacle, turned away from it where it does (as `StallRecovery`'s

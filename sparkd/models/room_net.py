@@ -10,7 +10,7 @@ room an instruction names (`Seeker(room_net=...)`).
 
 Ported from `docs/recipes/2026-12-22d/room_net.py` (net B): the shipped weights are that net's,
 rounded to fp16 on disk. Held-out block accuracy 57.8 % over val frames (chance: the commonest
-label, ~20 %); docs/models.md, session of 2026-12-22 08:26 UTC.
+label, ~20 %); docs/models-journal.md, session of 2026-12-22 08:26 UTC.
 """
 
 from __future__ import annotations

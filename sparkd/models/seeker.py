@@ -19,7 +19,7 @@ it through the VLM (`VlmReasoner.generate(..., say=answer)`), so the planner is 
 slots of the hidden states the VLM streams while saying it: no point goal crosses to the planner.
 
 Opt-in (`room_check`, off: its vetoes refuse the true target too often with the shipped
-detector, docs/models.md 2026-12-21 21:34): an estimate beside an object the instruction's room
+detector, docs/models-journal.md 2026-12-21 21:34): an estimate beside an object the instruction's room
 cannot hold (`RoomPrior`, counted on train scenes) is refuted.
 
 `direct_los` (on by default since 2026-12-22 05:13 UTC: +0.8 [+0.0, +2.5] SR over 120 paired fresh
@@ -40,12 +40,12 @@ frontier search adds to each frontier's cost its distance to the nearest cell th
 named room, and an estimate whose surroundings read as another room is refuted (counted in
 `room_vetoes`). Off by default: +1.9 [−1.1, +5.0] SR over 360 paired val episodes, 20 up, 13
 down, with +2.5 [+0.0, +5.0] contact; the veto decides nearly every flip, both ways
-(docs/models.md, sessions of 2026-12-22 08:26 and 11:14 UTC).
+(docs/models-journal.md, sessions of 2026-12-22 08:26 and 11:14 UTC).
 
 Opt-in `explore_gain` / `explore_hold_m` (`reasoner.seek_frontier_gain` / `_hold_m`): the
 frontier search prefers wide frontiers and keeps its pick unless another is much cheaper
 (`Explorer(gain=, hold_m=)`). Off by default: −2.2 [−6.6, +2.2] SR over 320 paired val
-episodes, 22 up, 29 down (docs/models.md, session of 2026-12-24 14:13 UTC).
+episodes, 22 up, 29 down (docs/models-journal.md, session of 2026-12-24 14:13 UTC).
 
 `room_extents` (`reasoner.seek_room_extents`, opt-in; the daemon's default from 2026-12-24 21:13
 UTC, +7.1 [+2.5, +11.7] SR over 240 paired fresh val episodes, until its declared confirmation on
@@ -66,7 +66,7 @@ contacts +0.1 [−1.4, +1.6]; on test +0.0 SR, contacts +4.5 [+1.0, +8.0]).
 
 Nothing privileged: the instruction's text, the robot's own RGB-D and pose. Constants as fixed
 before the first run of the 2026-12-21b/c recipes (`evidence_seek.py`, `seek_stream.py`); the
-size check's in `sparkd.models.extent`, chosen on val views (docs/models.md, 2026-12-22).
+size check's in `sparkd.models.extent`, chosen on val views (docs/models-journal.md, 2026-12-22).
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """Walkers closing in: track person-high blobs of the robot's own depth and pick a candidate that
 keeps clear of where they are going.
 
-Every pedestrian contact left in the shipped `s1` (val, docs/models.md 2026-12-18) is a walker
+Every pedestrian contact left in the shipped `s1` (val, docs/models-journal.md 2026-12-18) is a walker
 who does not see the robot walking into it, mostly while the robot is slow or standing: the
 planner and its critic see one frame (and the one 0.5 s before), so a person walking at it looks
 the same as a person standing. A robot navigation stack's answer is a people tracker with a
@@ -20,18 +20,19 @@ it gains `gain_m`. No privileged input: the poses, the depth and the candidates 
 robot's own.
 
 With the escapes it is not used: on val they made things clearly worse (SR −16.9 [−28.8, −5.1],
-contacts +11.9 [3.4, 22.0] points over 59 episodes; docs/models.md, "Session of 2026-12-18 06:07
+contacts +11.9 [3.4, 22.0] points over 59 episodes; docs/models-journal.md, "Session of 2026-12-18 06:07
 UTC"): they lead the robot into people its 90° camera does not see. Without them
 (`memory_config`: the flow's own unvetoed candidates are the only options, tracks kept 2 s) it is
 the opt-in walker memory of `s1` (`planner.walker_memory`; `run_pointnav(...,
-walkers=memory_config())`; docs/models.md, "Session of 2026-12-24 11:31 UTC").
+walkers=memory_config())`; docs/models-journal.md, "Session of 2026-12-24 11:31 UTC").
 
 Slot (VLN) goals have no point to make progress towards: `slot_goal(τ*)` stands in for it, the
 way τ* itself heads, so the re-pick keeps the clear candidate that goes furthest along the plan
 the slots asked for (`planner.slot_walker_memory`, `run_vln(..., walkers=memory_config())`).
 Off by default: on 320 paired val VLN episodes +1.9 [−2.8, +6.6] SR and −3.1 [−6.9, +0.6]
-contact points, both the better way, neither significant (docs/models.md, "Session of 2026-12-24
-16:52 UTC").
+contact points, neither significant, then −4.6 [−9.6, +0.0] SR and −0.4 contact points on 240
+fresh ones (docs/models-journal.md, "Session of 2026-12-24 16:52 UTC" and "Session of 2026-12-25
+07:51 UTC").
 """
 
 from __future__ import annotations
