@@ -196,6 +196,8 @@ def run_vln(
     room_net: RoomRecogniser | None = None,
     slot_recovery: SlotRecovery | None = None,
     walkers: WatchConfig | None = None,
+    select: str = "critic",
+    critic_motion: bool = True,
 ) -> tuple[EpisodeResult, float]:
     """VLN `stream`; returns the result and the early-vs-full heading agreement of its cycles.
 
@@ -215,11 +217,21 @@ def run_vln(
     `walkers`: the planner's walker memory for slot goals (`WalkerWatch` on that own map): τ* is
     re-picked among the unvetoed candidates when it passes too near a walker seen, progress
     measured along τ*'s own way (`slot_goal`); before the recovery, as in the planner process.
+    `select`: "critic" (τ* = the critic's pick, the shipped rule) or "random" (a random candidate,
+    the critic's ablation: the walker memory then re-picks among every candidate, as `s1_random`).
+    `critic_motion`: the motion-aware critic gets the depth frame 0.5 s ago and the odometry since,
+    as the planner process gives it for every goal; False = "nothing moved" at every plan, what
+    this loop gave it before 2026-12-25 15:00 UTC (the logs of earlier sessions reproduce so).
     """
+    from sparkd.models.obs import MotionHistory
     from sparkd.runtime.simulator import says_stop
     from sparkd.sim.world import World
 
+    if select not in ("critic", "random"):
+        raise ValueError(f"select must be 'critic' or 'random', got {select!r}")
+
     world = World(spec)
+    history = MotionHistory()  # the motion critic's frame 0.5 s ago, as the planner process keeps
     if slot_turn is not None:
         slot_turn.reset()
     own_map = None
@@ -275,7 +287,18 @@ def run_vln(
                 slots = bridge(np.stack(hidden[: min(k, len(hidden))]))
             if slots is not None:
                 obs = world.observe()
-                res = planner.plan(obs.rgb, obs.depth, SlotGoal(slots), seed=tick)
+                prev_depth, ego = history.previous(t, world.pose)
+                if critic_motion:
+                    history.push(t, obs.depth, world.pose)
+                res = planner.plan(
+                    obs.rgb,
+                    obs.depth,
+                    SlotGoal(slots),
+                    seed=tick,
+                    select=select,  # type: ignore[arg-type]
+                    prev_depth=prev_depth,
+                    ego=ego,
+                )
                 traj = res.traj
                 turn = slot_turn.step(slots) if slot_turn is not None else None
                 traj = traj if turn is None else turn
@@ -285,7 +308,8 @@ def run_vln(
                     watch.update(own_map, world.pose[:2], t)
                     cands = retime(res.candidates, planner.slot_pace)
                     goal = slot_goal(res.traj)
-                    pick = watch.choose(res.traj, cands, res.scores, world.pose, t, goal, own_map)
+                    scores = None if select == "random" else res.scores  # no critic at all
+                    pick = watch.choose(res.traj, cands, scores, world.pose, t, goal, own_map)
                     traj = traj if pick is None or turn is not None else pick  # a turn goes first
                 if slot_recovery is not None and own_map is not None:
                     off = slot_recovery.step(t, world.pose, own_map, traj)

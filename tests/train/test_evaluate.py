@@ -11,6 +11,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pytest
+import torch
 
 from sparkd.models.bridge import LatentBridge
 from sparkd.models.egomap import EgoMapConfig
@@ -92,7 +94,9 @@ def test_run_vln_cycles_never_overlap_and_a_stop_answer_ends_the_episode() -> No
 def test_run_vln_keeps_slot_plans_clear_of_the_walkers_seen(monkeypatch: Any) -> None:
     """`run_vln(..., walkers=memory_config())`: the planner's walker memory for slot goals. On
     val episode 1960 (seek front-end) a walker comes at the robot in its first seconds: τ* is
-    re-picked, so the robot drives elsewhere than without the memory."""
+    re-picked, so the robot drives elsewhere than without the memory. The critic is given no
+    motion frame here (`critic_motion=False`): with it, the critic already keeps τ* away from that
+    walker in these 2 s, and the memory has nothing to do."""
     import sparkd.train.evaluate as evaluate
     from sparkd.models.detector import TargetDetector
     from sparkd.models.walkers import WalkerWatch, memory_config
@@ -112,9 +116,53 @@ def test_run_vln_keeps_slot_plans_clear_of_the_walkers_seen(monkeypatch: Any) ->
     bridge = LatentBridge.load(str(asset_dir("bridge_label")))  # the seek front-end's bridge
     models = VlmReasoner.load(), bridge, FlowPlanner.load(variant="fast")
     det = TargetDetector.load()
-    off, _ = run_vln(spec, *models, detector=det)
+    off, _ = run_vln(spec, *models, detector=det, critic_motion=False)
     assert made == []
-    on, _ = run_vln(spec, *models, detector=det, walkers=memory_config())
+    on, _ = run_vln(spec, *models, detector=det, walkers=memory_config(), critic_motion=False)
     (watch,) = made
     assert watch.dangers > 0 and watch.replaced > 0
     assert on.geodesic_end != off.geodesic_end
+
+
+def test_run_vln_gives_the_critic_its_motion_frame_and_can_pick_at_random(monkeypatch: Any) -> None:
+    """As the planner process: every slot plan after the first 0.5 s gets the depth frame 0.5 s
+    earlier and the odometry since (`critic_motion`); `select="random"` is the critic's
+    ablation, a random candidate in place of the critic's pick (the shipped rule `filter`: the
+    medoid of the candidates it does not veto)."""
+    from sparkd.models.checkpoint import asset_dir
+    from sparkd.models.detector import TargetDetector
+
+    spec = make_episodes("vln", "val", 1, seed_offset=1960)[0]
+    spec = dataclasses.replace(spec, max_steps=40)  # 2 s of sim time
+    bridge = LatentBridge.load(str(asset_dir("bridge_label")))
+    planner = FlowPlanner.load(variant="fast")
+    models = VlmReasoner.load(), bridge, planner
+    det = TargetDetector.load()
+    assert planner.critic_rule == "filter"
+    calls: list[tuple[str, bool, int, int]] = []
+    plan = planner.plan
+
+    def spy(*a: Any, **k: Any) -> PlanResult:
+        res = plan(*a, **k)
+        rule = planner._filter_select(
+            torch.from_numpy(res.candidates), torch.from_numpy(res.scores)
+        )
+        calls.append((k["select"], k.get("prev_depth") is not None, res.index, rule))
+        return res
+
+    monkeypatch.setattr(planner, "plan", spy)
+    run_vln(spec, *models, detector=det)
+    assert calls and all(sel == "critic" and i == m for sel, _, i, m in calls)
+    # no frame 0.5 s old at the first plans, one at every plan after
+    moving = [has for _, has, _, _ in calls]
+    first = moving.index(True)  # the first plan 0.5 s after the first plan, at 0.1 s a plan
+    assert 4 <= first <= 6 and all(moving[first:])
+    calls.clear()
+    run_vln(spec, *models, detector=det, critic_motion=False)
+    assert calls and not any(has for _, has, _, _ in calls)
+    calls.clear()
+    run_vln(spec, *models, detector=det, select="random")
+    assert all(sel == "random" for sel, _, _, _ in calls)
+    assert any(i != m for _, _, i, m in calls)  # 16 candidates: the critic's is not always drawn
+    with pytest.raises(ValueError, match="select"):
+        run_vln(spec, *models, detector=det, select="best")

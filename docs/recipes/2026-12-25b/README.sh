@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Session of 2026-12-25 13:38 UTC. Commands in the order they ran; each "DECLARED" block was
+# written with the time `date` printed and committed before the run it governs.
+set -euo pipefail
+py=.venv/bin/python
+V=docs/results/f3_val/2026-12-25b
+T=docs/results/f3_test/2026-12-25b
+mkdir -p $V $T
+
+# 13:40 UTC, a PARITY BUG in the in-process VLN loop. The daemon's planner process gives the
+# motion-aware critic (shipped since 2026-12-16) the depth frame 0.5 s ago and the odometry since
+# for EVERY goal (`sparkd/runtime/planner.py`: history.previous / push before planner.plan), and
+# `run_pointnav` does too; `run_vln` never did, so in every in-process VLN run the critic saw
+# "nothing moved" (the current depth as the previous frame, zero odometry). Fixed in
+# `sparkd.train.evaluate.run_vln` (`critic_motion=True`, the default; False reproduces the old
+# loop: val 4080 and 4081 give this morning's lines exactly, 7.68 timeout / 19.37 stop; with the
+# fix 7.34 timeout / 3.70 stop). `run_vln(select="random")` added: the critic's ablation for
+# slot goals, as `s1_random` is for PointNav.
+#
+# 13:48 UTC, DECLARED before any run: A CHOICE ON VAL. Whether slot goals keep the motion frame.
+# VLN `stream` + seek front-end, shipped stack (PLANNER=fast), on FRESH val 4320..4479 (160
+# episodes, never used): arm M = the daemon's behaviour (CRITIC_MOTION=1, now run_vln's default),
+# arm S = the old loop (CRITIC_MOTION=0). M is what ships; it is replaced by S (the planner
+# process would then drop the frame for slot goals) only if S - M has dSR >= 0, dCol <= 0 and
+# one paired 95 % CI excluding 0 in S's favour (the rule for changing a default). Nothing else is
+# read from these runs for a choice.
+for off in 4320 4400; do
+  CRITIC_MOTION=1 PLANNER=fast $py docs/recipes/2026-12-25b/vln_eval.py seek 80 $off $V/val_${off}_motion.json val > $V/val_${off}_motion.log &
+  CRITIC_MOTION=0 PLANNER=fast $py docs/recipes/2026-12-25b/vln_eval.py seek 80 $off $V/val_${off}_still.json val > $V/val_${off}_still.log &
+done
+wait
+cat $V/val_{4320,4400}_motion.log > /tmp/m.log; cat $V/val_{4320,4400}_still.log > /tmp/s.log
+$py docs/recipes/2026-12-22/paired_logs.py /tmp/m.log /tmp/s.log
