@@ -31,3 +31,28 @@ done
 wait
 cat $V/val_{4320,4400}_motion.log > /tmp/m.log; cat $V/val_{4320,4400}_still.log > /tmp/s.log
 $py docs/recipes/2026-12-22/paired_logs.py /tmp/m.log /tmp/s.log
+# 14:28 UTC read (160 paired, fresh val 4320..4479; A = M, the motion frame; B = S, the old loop):
+#   SR: M 28.8  S 25.0  S-M -3.8 [-10.0, +1.9]     Col: M 12.5  S 17.5  S-M +5.0 [-1.2, +11.2]
+#   flips 9 up, 15 down; ends M stop/timeout/contact 86/54/20, S 75/57/28.
+# The rule for S is not met (S is worse on both counts, neither significant): M stays, the
+# daemon's behaviour, and is run_vln's default.
+
+# 14:29 UTC, DECLARED before any run: MEASUREMENTS with no choice attached, on VLN TEST episodes
+# never used, 200200..200399 (200), paired, idealized, in-process run_vln at this commit:
+#   arm A = the shipped stack (stream + seek front-end, PLANNER=fast, the critic with its motion
+#           frame, as the daemon runs it);
+#   arm B = the same with SELECT=random (tau* a random candidate: the critic's ablation; the
+#           critic's scores are then used by nothing, the walker memory being off for slots).
+# Read: (1) the F3 item "VLN stream SR >= 40 %": A's SR with its 95 % bootstrap CI, reported
+# beside the 28.5 % [22.5, 34.5] of 200000..200199 (old loop); (2) the F3 item "choosing tau* by
+# the critic lowers collisions compared with a random candidate (same run)" for slot goals:
+# A - B Col with its 95 % paired bootstrap CI (paired_logs.py), met for VLN iff the CI lies below
+# 0. The PointNav figure of 2026-12-25 07:56 (-3.0 [-7.0, +0.8]) stays final for s1. Both
+# figures are final whatever they say: no extension, nothing changed on them.
+for off in 200200 200300; do
+  PLANNER=fast $py docs/recipes/2026-12-25b/vln_eval.py seek 100 $off $T/test_${off}_critic.json test > $T/test_${off}_critic.log &
+  SELECT=random PLANNER=fast $py docs/recipes/2026-12-25b/vln_eval.py seek 100 $off $T/test_${off}_random.json test > $T/test_${off}_random.log &
+done
+wait
+cat $T/test_{200200,200300}_critic.log > /tmp/a.log; cat $T/test_{200200,200300}_random.log > /tmp/b.log
+$py docs/recipes/2026-12-22/paired_logs.py /tmp/b.log /tmp/a.log
