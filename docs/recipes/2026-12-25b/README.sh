@@ -37,7 +37,7 @@ $py docs/recipes/2026-12-22/paired_logs.py /tmp/m.log /tmp/s.log
 # The rule for S is not met (S is worse on both counts, neither significant): M stays, the
 # daemon's behaviour, and is run_vln's default.
 
-# 14:29 UTC, DECLARED before any run: MEASUREMENTS with no choice attached, on VLN TEST episodes
+# 14:28 UTC, DECLARED before any run: MEASUREMENTS with no choice attached, on VLN TEST episodes
 # never used, 200200..200399 (200), paired, idealized, in-process run_vln at this commit:
 #   arm A = the shipped stack (stream + seek front-end, PLANNER=fast, the critic with its motion
 #           frame, as the daemon runs it);
@@ -49,10 +49,13 @@ $py docs/recipes/2026-12-22/paired_logs.py /tmp/m.log /tmp/s.log
 # A - B Col with its 95 % paired bootstrap CI (paired_logs.py), met for VLN iff the CI lies below
 # 0. The PointNav figure of 2026-12-25 07:56 (-3.0 [-7.0, +0.8]) stays final for s1. Both
 # figures are final whatever they say: no extension, nothing changed on them.
-for off in 200200 200300; do
+# (14:38 UTC: the first launch passed OFFSET 200200 and stopped at once, "offset 200200 + n 100
+# overflows": OFFSET counts from the split's first seed, so test 200200..200399 is OFFSET 200 and
+# 300, and the logs' first column is that index. Relaunched at 14:39 UTC, nothing else changed.)
+for off in 200 300; do
   PLANNER=fast $py docs/recipes/2026-12-25b/vln_eval.py seek 100 $off $T/test_${off}_critic.json test > $T/test_${off}_critic.log &
   SELECT=random PLANNER=fast $py docs/recipes/2026-12-25b/vln_eval.py seek 100 $off $T/test_${off}_random.json test > $T/test_${off}_random.log &
 done
 wait
-cat $T/test_{200200,200300}_critic.log > /tmp/a.log; cat $T/test_{200200,200300}_random.log > /tmp/b.log
+cat $T/test_{200,300}_critic.log > /tmp/a.log; cat $T/test_{200,300}_random.log > /tmp/b.log
 $py docs/recipes/2026-12-22/paired_logs.py /tmp/b.log /tmp/a.log
