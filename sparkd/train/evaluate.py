@@ -19,6 +19,7 @@ from sparkd.models.bridge import LatentBridge
 from sparkd.models.detector import TargetDetector
 from sparkd.models.egomap import EgoMap, EgoMapConfig
 from sparkd.models.intent import SlotTurn
+from sparkd.models.obs import MotionHistory
 from sparkd.models.planner import FlowPlanner, PlanResult, PointGoal, SlotGoal, retime
 from sparkd.models.recovery import (
     RecoveryConfig,
@@ -71,6 +72,35 @@ def _result(world: Any) -> EpisodeResult:
     )
 
 
+def plan_in_motion(
+    planner: FlowPlanner,
+    obs: Any,
+    goal: PointGoal | SlotGoal,
+    history: MotionHistory,
+    t: float,
+    pose: np.ndarray,
+    seed: int,
+    select: str,
+    push: bool = True,
+) -> PlanResult:
+    """One plan as the planner process makes it: the motion-aware critic (and planner) get the
+    depth frame `MOTION_GAP_S` before `t` and the odometry since, from `history`, which this frame
+    joins (`push=False`: it does not, so the history stays empty and every plan sees "nothing
+    moved")."""
+    prev_depth, ego = history.previous(t, pose)
+    if push:
+        history.push(t, obs.depth, pose)
+    return planner.plan(
+        obs.rgb,
+        obs.depth,
+        goal,
+        seed=seed,
+        select=select,  # type: ignore[arg-type]
+        prev_depth=prev_depth,
+        ego=ego,
+    )
+
+
 def run_pointnav(
     spec: Any,
     planner: FlowPlanner | None,
@@ -93,7 +123,6 @@ def run_pointnav(
     collection): may record what it likes, return the (H, 3) trajectory to execute instead of τ*,
     or end the episode (`world.stop()`). `on_map(world, egomap)` (with `route`): called after
     every own-map update (data collection); may end the episode. `world_settings`: a `WorldSettings` other than the default (e.g. for training data)."""
-    from sparkd.models.obs import MotionHistory
     from sparkd.sim.controllers import make_controller
     from sparkd.sim.robot import world_to_robot
     from sparkd.sim.world import World
@@ -129,16 +158,8 @@ def run_pointnav(
                             break
                     wp = egomap.waypoint(world.pose)
                     g = world_to_robot(world.pose, wp)
-                prev_depth, ego = history.previous(world.time, world.pose)
-                history.push(world.time, obs.depth, world.pose)
-                res = planner.plan(
-                    obs.rgb,
-                    obs.depth,
-                    PointGoal(g),
-                    seed=tick,
-                    select=select,  # type: ignore[arg-type]
-                    prev_depth=prev_depth,
-                    ego=ego,
+                res = plan_in_motion(
+                    planner, obs, PointGoal(g), history, world.time, world.pose, tick, select
                 )
                 traj = res.traj
                 if watch is not None and egomap is not None:
@@ -223,7 +244,6 @@ def run_vln(
     as the planner process gives it for every goal; False = "nothing moved" at every plan, what
     this loop gave it before 2026-12-25 15:00 UTC (the logs of earlier sessions reproduce so).
     """
-    from sparkd.models.obs import MotionHistory
     from sparkd.runtime.simulator import says_stop
     from sparkd.sim.world import World
 
@@ -287,17 +307,16 @@ def run_vln(
                 slots = bridge(np.stack(hidden[: min(k, len(hidden))]))
             if slots is not None:
                 obs = world.observe()
-                prev_depth, ego = history.previous(t, world.pose)
-                if critic_motion:
-                    history.push(t, obs.depth, world.pose)
-                res = planner.plan(
-                    obs.rgb,
-                    obs.depth,
+                res = plan_in_motion(
+                    planner,
+                    obs,
                     SlotGoal(slots),
-                    seed=tick,
-                    select=select,  # type: ignore[arg-type]
-                    prev_depth=prev_depth,
-                    ego=ego,
+                    history,
+                    t,
+                    world.pose,
+                    tick,
+                    select,
+                    critic_motion,
                 )
                 traj = res.traj
                 turn = slot_turn.step(slots) if slot_turn is not None else None
