@@ -59,3 +59,11 @@ done
 wait
 cat $T/test_{200,300}_critic.log > /tmp/a.log; cat $T/test_{200,300}_random.log > /tmp/b.log
 $py docs/recipes/2026-12-22/paired_logs.py /tmp/b.log /tmp/a.log
+# 15:51 UTC read (200 paired, test 200200..200399; the arms ran at d923d05, 17064b6 only shares
+# the plan call with run_pointnav; a fresh-clone CI ran beside them from 14:46 UTC, which slows
+# but changes no episode: the runs are driven by the simulated clock):
+#   SR:  random 27.0  shipped (critic) 25.0 [19.0, 31.0]   critic - random -2.0 [-8.5, +4.5]
+#   Col: random 15.5  shipped 16.5                          critic - random +1.0 [-5.0, +7.0]
+#   flips 19 up, 23 down; ends shipped stop/timeout/contact 89/80/31, random 87/80/33.
+# (1) VLN stream SR 25.0 % [19.0, 31.0]: NOT MET (>= 40). (2) For slot goals the critic does not
+# lower contacts against a random candidate: NOT MET. Both final, as declared.
