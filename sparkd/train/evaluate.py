@@ -242,7 +242,7 @@ def run_vln(
     the critic's ablation: the walker memory then re-picks among every candidate, as `s1_random`).
     `critic_motion`: the motion-aware critic gets the depth frame 0.5 s ago and the odometry since,
     as the planner process gives it for every goal; False = "nothing moved" at every plan, what
-    this loop gave it before 2026-12-25 15:00 UTC (the logs of earlier sessions reproduce so).
+    this loop gave it before 2026-12-25 13:48 UTC (the logs of earlier sessions reproduce so).
     """
     from sparkd.runtime.simulator import says_stop
     from sparkd.sim.world import World
